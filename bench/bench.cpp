@@ -1,0 +1,159 @@
+// edbd benchmark program: one machine-readable line per case, key=value pairs.
+// Cases (issue "engine"): (a) N = 1372 at phi = 0.494, (b) N = 1e5 at phi = 0.45,
+// (c) cost per collision for N = 1e3 .. 1e6 at phi = 0.45; all Newtonian smooth elastic, timed
+// after equilibrating away from the FCC lattice. Usage: edbd-bench [case ...] (default: all).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/initial_state.hpp"
+#include "core/random.hpp"
+#include "core/simulation.hpp"
+#include "core/version.hpp"
+
+namespace {
+
+using namespace edbd;
+
+double g_skin = SimulationOptions{}.neighbour_skin;  // --skin overrides, for tuning
+double g_brownian_time = 1000.0;                     // --brownian-time overrides
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Smallest FCC size 4 n^3 >= n_target.
+std::size_t fcc_size(std::size_t n_target) {
+  std::size_t n = 1;
+  while (4 * n * n * n < n_target) ++n;
+  return 4 * n * n * n;
+}
+
+Simulation newtonian_system(std::size_t n, double phi, uint64_t seed) {
+  ParticleState s = ParticleState::uniform(n, 1.0, 1.0, 0.4);
+  const Box box = place_on_fcc_lattice(s, phi, seed);
+  assign_maxwell_boltzmann(s, 1.0, seed + 1);
+  assign_random_orientations(s, seed + 2);
+  SimulationOptions options;
+  options.neighbour_skin = g_skin;
+  return Simulation(std::move(s), box, options);
+}
+
+void newtonian_case(const char* name, std::size_t n_target, double phi,
+                    double equilibration_per_particle, double timed_per_particle) {
+  const std::size_t n = fcc_size(n_target);
+  Simulation sim = newtonian_system(n, phi, 42);
+  const auto eq0 = std::chrono::steady_clock::now();
+  sim.run_collisions(static_cast<uint64_t>(equilibration_per_particle * n));
+  const double eq_wall = seconds_since(eq0);
+  sim.reset_counters();
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run_collisions(static_cast<uint64_t>(timed_per_particle * n));
+  const double wall = seconds_since(t0);
+  const auto& c = sim.counters();
+  const double per_collision_ns = 1e9 * wall / c.collisions;
+  std::printf(
+      "case=%s N=%zu phi=%.3f collisions=%llu wall_s=%.3f collisions_per_s=%.4g "
+      "ns_per_collision=%.1f bytes_per_particle=%.1f list_rebuilds_per_collision=%.3f "
+      "skin=%.2f stale_per_collision=%.3f pair_checks_per_collision=%.1f equilibration_wall_s=%.2f version=%s\n",
+      name, n, phi, static_cast<unsigned long long>(c.collisions), wall, c.collisions / wall,
+      per_collision_ns, static_cast<double>(sim.memory_bytes()) / n,
+      static_cast<double>(c.list_rebuilds) / c.collisions,
+      g_skin, static_cast<double>(c.stale_events) / c.collisions,
+      static_cast<double>(c.pair_checks) / c.collisions, eq_wall, version);
+  std::fflush(stdout);
+}
+
+// Same number of normals as the thesis run draws, and nothing else: the floor of any EDBD code.
+double random_number_floor_seconds(std::size_t n, double t_total, double dt_t, double dt_r) {
+  const auto redraws_t = static_cast<uint64_t>(t_total / dt_t);
+  const auto redraws_r = static_cast<uint64_t>(t_total / dt_r);
+  const auto t0 = std::chrono::steady_clock::now();
+  double sink = 0.0;
+  for (uint64_t k = 0; k < redraws_t + redraws_r; ++k)
+    for (uint32_t i = 0; i < n; ++i) {
+      RandomStream rng(7, make_stream_id(RandomPurpose::general, k), i);
+      sink += rng.normal() + rng.normal() + rng.normal();
+    }
+  const double wall = seconds_since(t0);
+  if (sink == 12345.678) std::printf("#\n");  // keep the loop
+  return wall;
+}
+
+// The thesis's standard system: N = 1372, a = 1, phi = 0.494, dt_t = 0.01, dt_r = 0.003,
+// Coulomb friction mu = 0.5, simulated to t_total; plus the same with a smooth rule and no
+// rotational bath, to split the cost.
+void thesis_brownian_case(double t_total) {
+  const std::size_t n = 1372;
+  const double phi = 0.494, dt_t = 0.01, dt_r = 0.003;
+  auto run = [&](const CollisionRule& rule, double rotational_interval, SimulationCounters& counters) {
+    ParticleState s = ParticleState::uniform(n, 1.0, 1.0, 0.4);
+    const Box box = place_on_fcc_lattice(s, phi, 42);
+    assign_maxwell_boltzmann(s, 1.0, 43);
+    assign_random_orientations(s, 44);
+    SimulationOptions options;
+    options.rule = rule;
+    options.translational_redraw_interval = dt_t;
+    options.rotational_redraw_interval = rotational_interval;
+    options.seed = 45;
+    options.neighbour_skin = g_skin;
+    Simulation sim(std::move(s), box, options);
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run_until(t_total);
+    counters = sim.counters();
+    return seconds_since(t0);
+  };
+  SimulationCounters full{}, smooth{};
+  const double wall = run(coulomb_rule(0.5, 1.0), dt_r, full);
+  const double wall_smooth = run(SmoothRule{}, infinity, smooth);
+  const double floor = random_number_floor_seconds(n, t_total, dt_t, dt_r);
+  std::printf(
+      "case=d_thesis_brownian N=%zu phi=%.3f t=%.0f dt_t=%g dt_r=%g rule=coulomb mu=0.5 wall_s=%.2f "
+      "wall_s_smooth_translational_only=%.2f random_floor_s=%.2f collisions=%llu "
+      "collisions_per_s=%.4g predictions=%llu pair_checks=%llu redraws=%llu version=%s\n",
+      n, phi, t_total, dt_t, dt_r, wall, wall_smooth, floor,
+      static_cast<unsigned long long>(full.collisions), full.collisions / wall,
+      static_cast<unsigned long long>(full.predictions), static_cast<unsigned long long>(full.pair_checks),
+      static_cast<unsigned long long>(full.translational_redraws), version);
+  std::fflush(stdout);
+}
+
+bool wanted(const std::vector<std::string>& cases, const std::string& name) {
+  if (cases.empty()) return true;
+  for (const auto& c : cases)
+    if (name.rfind(c, 0) == 0) return true;
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> cases;
+  for (int k = 1; k < argc; ++k) {
+    if (!std::strcmp(argv[k], "--help") || !std::strcmp(argv[k], "-h")) {
+      std::printf("usage: edbd-bench [--skin fraction] [--brownian-time t] [case-prefix ...]\ncases: a_1372_phi0.494 b_1e5_phi0.45 "
+                  "c_scaling_1e3 c_scaling_1e4 c_scaling_1e5 c_scaling_1e6 d_thesis_brownian\n");
+      return 0;
+    }
+    if (!std::strcmp(argv[k], "--brownian-time") && k + 1 < argc) {
+      g_brownian_time = std::atof(argv[++k]);
+      continue;
+    }
+    if (!std::strcmp(argv[k], "--skin") && k + 1 < argc) {
+      g_skin = std::atof(argv[++k]);
+      continue;
+    }
+    cases.emplace_back(argv[k]);
+  }
+  if (wanted(cases, "a_1372_phi0.494")) newtonian_case("a_1372_phi0.494", 1372, 0.494, 50, 400);
+  if (wanted(cases, "b_1e5_phi0.45")) newtonian_case("b_1e5_phi0.45", 100000, 0.45, 20, 50);
+  const std::size_t sizes[] = {1000, 10000, 100000, 1000000};
+  const char* names[] = {"c_scaling_1e3", "c_scaling_1e4", "c_scaling_1e5", "c_scaling_1e6"};
+  for (int k = 0; k < 4; ++k)
+    if (wanted(cases, names[k])) newtonian_case(names[k], sizes[k], 0.45, 20, k < 3 ? 50 : 20);
+  if (wanted(cases, "d_thesis_brownian")) thesis_brownian_case(g_brownian_time);
+  return 0;
+}

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every Debian package edbd needs (build, tests, workflow, plots). Safe to run twice.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libhdf5-dev libfftw3-dev libgsl-dev
+  catch2 libcli11-dev libyaml-cpp-dev
+  snakemake python3-matplotlib python3-numpy python3-h5py python3-scipy python3-yaml
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,122 @@
+#pragma once
+// Cell list over the periodic box: cubic cells of side >= the largest contact distance, so
+// that every pair that can touch before either particle leaves its cell sits in neighbouring
+// cells. Doubly linked lists per cell; the cell of a particle is state (never re-derived from
+// a rounded position).
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/box.hpp"
+
+namespace edbd {
+
+class CellList {
+ public:
+  static constexpr int32_t empty = -1;
+
+  // At least 4 cells per side are required so that the minimum image of a neighbour pair is
+  // unambiguous while both stay in their cells (separations stay below 2 cells <= L/2).
+  CellList(const Box& box, double max_contact_distance, std::size_t n_particles)
+      : box_(box) {
+    const int n = static_cast<int>(box.edge / max_contact_distance);
+    if (n < 4)
+      throw std::invalid_argument(
+          "box too small for the cell list: edge L = " + std::to_string(box.edge) +
+          " must be at least 4 contact distances (" + std::to_string(4 * max_contact_distance) +
+          "); use more particles");
+    per_side_ = n;
+    side_ = box.edge / n;
+    head_.assign(static_cast<std::size_t>(n) * n * n, empty);
+    next_.assign(n_particles, empty);
+    prev_.assign(n_particles, empty);
+    cell_.assign(n_particles, 0);
+  }
+
+  int per_side() const { return per_side_; }
+  double side() const { return side_; }
+  uint32_t cell_of(uint32_t i) const { return cell_[i]; }
+  std::array<int, 3> coords(uint32_t c) const {
+    return {static_cast<int>(c % per_side_), static_cast<int>((c / per_side_) % per_side_),
+            static_cast<int>(c / (per_side_ * per_side_))};
+  }
+  uint32_t index(int x, int y, int z) const {
+    return static_cast<uint32_t>((z * per_side_ + y) * per_side_ + x);
+  }
+  // Cell containing a folded position (used only when a particle is first inserted).
+  uint32_t cell_at(const Vec3& r) const {
+    std::array<int, 3> c{};
+    for (int k = 0; k < 3; ++k) {
+      c[k] = static_cast<int>(r[k] / side_);
+      if (c[k] < 0) c[k] = 0;
+      if (c[k] >= per_side_) c[k] = per_side_ - 1;
+    }
+    return index(c[0], c[1], c[2]);
+  }
+
+  void insert(uint32_t i, uint32_t c) {
+    cell_[i] = c;
+    prev_[i] = empty;
+    next_[i] = head_[c];
+    if (head_[c] != empty) prev_[head_[c]] = static_cast<int32_t>(i);
+    head_[c] = static_cast<int32_t>(i);
+  }
+  void remove(uint32_t i) {
+    if (prev_[i] != empty)
+      next_[prev_[i]] = next_[i];
+    else
+      head_[cell_[i]] = next_[i];
+    if (next_[i] != empty) prev_[next_[i]] = prev_[i];
+  }
+  void move(uint32_t i, uint32_t c) { remove(i), insert(i, c); }
+
+  // Calls f(j, shift) for every particle j in the 27 cells around cell c; shift is the periodic
+  // image offset to add to j's folded position to place it next to cell c.
+  template <class F>
+  void for_each_neighbour(uint32_t c, F&& f) const {
+    const auto [cx, cy, cz] = coords(c);
+    int x[3], y[3], z[3];
+    double sx[3], sy[3], sz[3];
+    wrapped_range(cx, x, sx);
+    wrapped_range(cy, y, sy);
+    wrapped_range(cz, z, sz);
+    for (int kz = 0; kz < 3; ++kz)
+      for (int ky = 0; ky < 3; ++ky) {
+        const int row = (z[kz] * per_side_ + y[ky]) * per_side_;
+        for (int kx = 0; kx < 3; ++kx) {
+          const Vec3 shift(sx[kx], sy[ky], sz[kz]);
+          for (int32_t j = head_[row + x[kx]]; j != empty; j = next_[j])
+            f(static_cast<uint32_t>(j), shift);
+        }
+      }
+  }
+
+  std::size_t memory_bytes() const {
+    return head_.capacity() * sizeof(int32_t) + next_.capacity() * sizeof(int32_t) +
+           prev_.capacity() * sizeof(int32_t) + cell_.capacity() * sizeof(uint32_t);
+  }
+
+ private:
+  // Cell coordinates c-1, c, c+1 folded into [0, n) with the image shift of each.
+  void wrapped_range(int c, int (&index)[3], double (&shift)[3]) const {
+    for (int k = 0; k < 3; ++k) {
+      int v = c + k - 1;
+      shift[k] = 0.0;
+      if (v < 0) v += per_side_, shift[k] = -box_.edge;
+      if (v >= per_side_) v -= per_side_, shift[k] = box_.edge;
+      index[k] = v;
+    }
+  }
+
+  Box box_;
+  int per_side_ = 0;
+  double side_ = 0.0;
+  std::vector<int32_t> head_;   // first particle of each cell
+  std::vector<int32_t> next_;   // next particle in the same cell
+  std::vector<int32_t> prev_;   // previous particle in the same cell
+  std::vector<uint32_t> cell_;  // cell of each particle
+};
+
+}  // namespace edbd

@@ -1,0 +1,133 @@
+#pragma once
+// The Simulation owns the particle state and runs the event loop: exact hard-sphere collisions,
+// near-neighbour list updates, and (optionally) Brownian velocity redraws (physics.md sections 1-4).
+//
+// Neighbour scheme (near-neighbour lists, after Donev, Torquato and Stillinger 2005): each
+// particle owns a list centre c_i; i and j are listed as neighbours when |c_i - c_j| < a_i + a_j
+// + skin. A particle is never further than skin/2 from its centre (its "list exit" is an event),
+// so unlisted pairs cannot touch. On exit the particle's centre moves to its position and its
+// list is rebuilt from a cell list of the centres (centres move only then: no cell crossings).
+//
+// Event scheme: each particle holds exactly one pending event, its earliest collision or list
+// exit, in an indexed heap. A collision event stores the partner's collision counter at
+// prediction time; if the partner collided since, the event is stale and the particle is simply
+// re-predicted (it is never executed). Free flight is lazy: a particle's position is valid at
+// its own local time and is advanced only when it takes part in an event.
+//
+// Brownian mode: every dt_t all particles are brought to the redraw time, all velocities are
+// redrawn and all events re-predicted; predictions never look past the next redraw (the
+// horizon). Rotational redraws every dt_r on their own clock are applied lazily per particle
+// from a counter-based generator (seed, redraw index, particle id), so no global event is
+// needed and any restart reproduces the same draws.
+#include <cstdint>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/cell_list.hpp"
+#include "core/collision_rules.hpp"
+#include "core/event_queue.hpp"
+#include "core/neighbour_lists.hpp"
+#include "core/particles.hpp"
+
+namespace edbd {
+
+struct SimulationOptions {
+  CollisionRule rule = SmoothRule{};
+  double kT = 1.0;                                   // thermal energy of the Brownian bath
+  double translational_redraw_interval = infinity;   // dt_t; infinity = Newtonian
+  double rotational_redraw_interval = infinity;      // dt_r; infinity = no rotational bath
+  double tc_time = 0.0;  // TC model: a collision within tc_time of a particle's last one is elastic
+  uint64_t seed = 0;     // seeds the Brownian redraws
+  double neighbour_skin = 0.2;  // near-neighbour list skin, in units of the largest contact distance
+};
+
+struct SimulationCounters {
+  uint64_t collisions = 0;
+  uint64_t list_rebuilds = 0;       // near-neighbour list rebuilds of one particle
+  uint64_t stale_events = 0;        // invalidated predictions popped and re-predicted
+  uint64_t elastic_tc_collisions = 0;
+  uint64_t translational_redraws = 0;
+  uint64_t predictions = 0;         // full re-predictions of one particle
+  uint64_t pair_checks = 0;         // pair predictions made by them
+  double virial = 0.0;              // sum over collisions of r_ij . dp_ij (physics.md sec. 6)
+  double energy_change = 0.0;       // kinetic energy change summed over collisions
+};
+
+class Simulation {
+ public:
+  Simulation(ParticleState particles, Box box, SimulationOptions options);
+
+  // Executes every event before t_end (and a redraw falling exactly on t_end) and sets time() =
+  // t_end. Splitting a run into several calls gives bitwise the same trajectory.
+  void run_until(double t_end);
+  // Executes events until `count` more collisions have happened; time() is then the time of the
+  // last one.
+  void run_collisions(uint64_t count);
+
+  double time() const { return now_; }
+  std::size_t size() const { return state_.size(); }
+  const Box& box() const { return box_; }
+  const SimulationOptions& options() const { return options_; }
+  const SimulationCounters& counters() const { return counters_; }
+  void reset_counters() { counters_ = SimulationCounters{}; }
+
+  // Observation at time(): none of these change the trajectory.
+  Vec3 position(uint32_t i) const;            // folded into the box
+  Vec3 unwrapped_position(uint32_t i) const;
+  Vec3 velocity(uint32_t i) const { return state_.velocity[i]; }
+  Vec3 spin(uint32_t i) const;
+  Quat orientation(uint32_t i) const;
+  double mass(uint32_t i) const { return state_.mass[i]; }
+  double radius(uint32_t i) const { return state_.radius[i]; }
+  double inertia(uint32_t i) const { return state_.inertia[i]; }
+  double translational_kinetic_energy() const;
+  double rotational_kinetic_energy() const;
+  Vec3 total_momentum() const;
+  // min over listed pairs of |r_ij| / (a_i + a_j) at time(); >= 1 for a valid state.
+  double min_separation_ratio() const;
+  // The lazy internal state (positions at local times), for checkpoints.
+  const ParticleState& lazy_state() const { return state_; }
+  // Memory held by the engine, for the benchmark's bytes-per-particle figure.
+  std::size_t memory_bytes() const;
+
+ private:
+  static constexpr uint32_t no_event = UINT32_MAX;
+
+  void advance(uint32_t i, double t);                 // free flight of i to time t
+  void rotate_free(Quat& q, const Vec3& w, double dt) const;
+  void advance_rotation(uint32_t i, Quat& q, Vec3& w, uint64_t& epoch, double from,
+                        double to) const;
+  void predict(uint32_t i);                           // earliest event of i from now_
+  double list_exit_time(uint32_t i) const;            // from now_, i advanced to now_
+  Vec3 separation(uint32_t i, uint32_t j) const;      // r_i - r_j at now_, minimum image
+  bool execute_next_event_before(double t_limit);     // false when no event before t_limit
+  void execute_collision(uint32_t i, uint32_t j);
+  void rebuild_list(uint32_t i);                      // centre of i to its position, new list
+  void translational_redraw();
+  void predict_all();
+  void build_all_lists();
+  void check_no_overlaps() const;
+
+  ParticleState state_;
+  Box box_;
+  SimulationOptions options_;
+  double skin_;                               // in length units
+  CellList cells_;                            // cells of the list centres
+  std::vector<Vec3> list_centre_;
+  NeighbourLists neighbours_;
+  std::vector<double> event_time_;
+  std::vector<uint32_t> event_partner_;       // partner id, N for a list exit, or no_event
+  std::vector<uint32_t> partner_count_;       // partner's collision counter at prediction
+  std::vector<uint32_t> collision_count_;
+  std::vector<double> last_collision_;        // only with the TC model
+  std::vector<uint64_t> spin_epoch_;          // index of the last rotational redraw applied
+  EventQueue queue_;
+  SimulationCounters counters_;
+  double now_ = 0.0;
+  double horizon_ = infinity;                 // predictions never reach past this time
+  uint64_t next_redraw_index_ = 1;            // next translational redraw at index * dt_t
+  bool spins_change_ = false;                 // orientations tracked per particle
+  double orientation_reference_ = 0.0;        // where spins never change: q valid here
+};
+
+}  // namespace edbd

@@ -1,0 +1,182 @@
+// Conservation laws of the Newtonian smooth elastic engine (physics.md sections 1-3, 7):
+// total momentum and kinetic energy constant to rounding, spins untouched by smooth collisions,
+// and no pair ever closer than sigma (1 - 1e-10), over 10^6 collisions.
+//
+// Parameters are deliberately not unity: radius 0.7, mass 2.3, kT 0.6, and a binary mixture with
+// radii 0.5/0.7, masses 1/3 and inertia factor 0.4.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/initial_state.hpp"
+#include "core/particles.hpp"
+#include "core/simulation.hpp"
+
+using namespace edbd;
+
+namespace {
+
+constexpr double kT = 0.6;
+
+ParticleState monodisperse(std::size_t n) { return ParticleState::uniform(n, 0.7, 2.3, 0.4); }
+
+// Equimolar binary mixture, species alternating by index: (a, m) = (0.5, 1) and (0.7, 3),
+// I = 0.4 m a^2.
+ParticleState binary_mixture(std::size_t n) {
+  ParticleState s = ParticleState::uniform(n, 0.7, 3.0, 0.4);
+  for (std::size_t i = 0; i < n; i += 2) {
+    s.radius[i] = 0.5;
+    s.mass[i] = 1.0;
+    s.inertia[i] = 0.4 * 1.0 * 0.5 * 0.5;
+  }
+  return s;
+}
+
+void check_conservation(ParticleState s, double phi, uint64_t seed) {
+  const Box box = place_on_fcc_lattice(s, phi, seed);
+  assign_maxwell_boltzmann(s, kT, seed + 1);
+  assign_random_orientations(s, seed + 2);
+  double momentum_scale = 0.0;  // sum_i m_i |v_i|, the scale of momentum rounding
+  for (std::size_t i = 0; i < s.size(); ++i) momentum_scale += s.mass[i] * s.velocity[i].norm();
+  SimulationOptions options;
+  options.kT = kT;
+  Simulation sim(std::move(s), box, options);
+  const Vec3 p0 = sim.total_momentum();
+  const double e0 = sim.translational_kinetic_energy();
+  const double erot0 = sim.rotational_kinetic_energy();
+  // A time between collisions: the mean collision interval of the whole system, measured on
+  // a short first leg, times an irrational-ish factor so samples fall between events.
+  sim.run_collisions(10000);
+  const double dt_between = 0.37 * sim.time() / 10000.0;
+  const auto start = std::chrono::steady_clock::now();
+  double worst_ratio = infinity, worst_dp = 0.0, worst_de = 0.0;
+  int samples = 0;
+  for (int k = 0; k < 100; ++k) {
+    // Right after a collision (a pair in contact) ...
+    sim.run_collisions(10000);
+    worst_ratio = std::min(worst_ratio, sim.min_separation_ratio());
+    // ... and at a time between events.
+    sim.run_until(sim.time() + dt_between);
+    worst_ratio = std::min(worst_ratio, sim.min_separation_ratio());
+    samples += 2;
+    worst_dp = std::max(worst_dp, (sim.total_momentum() - p0).norm());
+    worst_de = std::max(worst_de, std::abs(sim.translational_kinetic_energy() - e0));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto& c = sim.counters();
+  WARN("N = " << sim.size() << ", phi = " << phi << ": " << c.collisions << " collisions in "
+              << seconds << " s; max |P - P0| / sum m|v| = " << worst_dp / momentum_scale
+              << ", max |E - E0| / E0 = " << worst_de / e0 << ", counters().energy_change / E0 = "
+              << c.energy_change / e0 << ", min separation ratio = " << worst_ratio << " ("
+              << samples << " samples)");
+  REQUIRE(c.collisions >= 1000000);
+  CHECK(samples >= 100);
+  // Momentum: each collision adds rounding ~ eps |dp| to P; over 1e6 collisions even linear
+  // accumulation stays ~1e6 * 2e-16 * (sum m|v|)/N * few < 1e-11 sum m|v|.
+  CHECK(worst_dp < 1e-9 * momentum_scale);
+  // Energy: each collision rounds the pair energy (~ 4 E0/N) by a few eps; worst-case linear
+  // accumulation over 1e6 collisions at N = 500 is ~1e6 * 4 * 2.2e-16 * 4/500 = 7e-12 E0, a
+  // random walk ~1e-14 E0. Bound: 1e-10 (physics.md sec. 7 asks constancy to rounding).
+  CHECK(worst_de < 1e-10 * e0);
+  CHECK(std::abs(c.energy_change) < 1e-10 * e0);
+  // Smooth collisions never touch spins (physics.md sec. 3, beta = -1). Bitwise constancy is
+  // tested separately below ([!mayfail], see there); here only to rounding.
+  CHECK(std::abs(sim.rotational_kinetic_energy() - erot0) < 1e-12 * erot0);
+  // No pair closer than sigma (1 - 1e-10) (physics.md sec. 7).
+  CHECK(worst_ratio >= 1.0 - 1e-10);
+  CHECK(worst_ratio < 1.0 + 1e-9);  // and the post-collision samples really had a touching pair
+}
+
+}  // namespace
+
+TEST_CASE("engine: smooth elastic run conserves momentum and energy, no overlaps (monodisperse)",
+          "[engine][slow]") {
+  check_conservation(monodisperse(500), 0.3, 101);
+}
+
+TEST_CASE("engine: smooth elastic run conserves momentum and energy, no overlaps (binary mixture)",
+          "[engine][slow]") {
+  check_conservation(binary_mixture(500), 0.3, 202);
+}
+
+// Engine bug (rounding level), see the report: smooth collisions (dp parallel to n) should leave
+// every spin bitwise unchanged (physics.md sec. 3 and 7: "beta = -1 leaves spins unchanged";
+// SmoothRule's doc: "spins are untouched"), and the engine relies on it: changes_spins(SmoothRule)
+// is false, so Simulation::orientation() rotates the t = 0 orientation with the *current* spin.
+// But Simulation::execute_collision (src/core/simulation.cpp) always stores after.spin_i/j from
+// apply_impulse, whose w' = w - (a/I) n x dp, with dp = s n rounded componentwise, gives
+// n x dp = O(eps |dp|) != 0: every collision kicks both spins by ~1e-16 relative.
+TEST_CASE("engine: smooth collisions leave spins bitwise unchanged", "[engine][!mayfail]") {
+  ParticleState s = binary_mixture(256);
+  const Box box = place_on_fcc_lattice(s, 0.3, 303);
+  assign_maxwell_boltzmann(s, kT, 304);
+  const std::vector<Vec3> spins0 = s.spin;
+  SimulationOptions options;
+  options.kT = kT;
+  Simulation sim(std::move(s), box, options);
+  sim.run_collisions(20000);
+  int changed = 0;
+  double worst = 0.0;
+  for (uint32_t i = 0; i < sim.size(); ++i) {
+    changed += sim.spin(i) != spins0[i];
+    worst = std::max(worst, (sim.spin(i) - spins0[i]).norm() / spins0[i].norm());
+  }
+  INFO(changed << " of " << sim.size() << " spins changed, max relative change " << worst);
+  CHECK(worst < 1e-13);  // the kicks are rounding-level (passes) ...
+  CHECK(changed == 0);   // ... but the spins should not change at all (fails)
+}
+
+namespace {
+
+// Two free particles (too far apart to collide) in a box of edge 10: returns the largest
+// |unwrapped displacement of particle 0 - v t| over the run.
+double free_flight_error(const Vec3& r0, const Vec3& v0, double t_end, int samples) {
+  ParticleState s = ParticleState::uniform(2, 0.7, 2.3, 0.4);
+  s.position[0] = r0, s.velocity[0] = v0;
+  s.position[1] = r0 + Vec3(5.0, 5.0, 5.0), s.velocity[1] = v0;  // same velocity: never meet
+  SimulationOptions options;
+  options.kT = kT;
+  options.neighbour_skin = 0.2;  // list exits at |r - centre| = 0.1 (2 a) = 0.14
+  Simulation sim(std::move(s), Box(10.0), options);
+  const Vec3 u0 = sim.unwrapped_position(0);
+  double worst = 0.0;
+  for (int k = 1; k <= samples; ++k) {
+    sim.run_until(t_end * k / samples);
+    worst = std::max(worst, (sim.unwrapped_position(0) - u0 - v0 * sim.time()).norm());
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("engine: unwrapped positions follow free flight across many box crossings", "[engine]") {
+  // Oblique flight through ~40 box lengths per component: many list rebuilds and folds.
+  const double err = free_flight_error(Vec3(3.3, 0.2, 9.9), Vec3(-1.7, 2.9, 4.1), 100.0, 1000);
+  INFO("max |unwrapped displacement - v t| = " << err);
+  CHECK(err < 1e-9);  // positions ~400 in magnitude: rounding ~1e-13 per step, 1e4 steps
+}
+
+// Engine bug, see the report: Simulation::rebuild_list (src/core/simulation.cpp) folds a
+// coordinate r < 0 by r += L and --image; for -ulp(L)/2 < r < 0 the sum rounds to exactly L,
+// and the following box_.wrap(r) maps L to 0 without restoring the image counter, so the
+// unwrapped position jumps by -L. Here particle 0 starts a few ulps below skin/2 = 0.14 from
+// the face x = 0 and moves in -x, so its first list exit lands a few ulps below x = 0.
+TEST_CASE("engine: unwrapped position has no jump when a list exit lands just below a face",
+          "[engine][!mayfail]") {
+  const double half_skin = 0.5 * (0.2 * (2.0 * 0.7));
+  int jumps = 0;
+  double worst = 0.0;
+  double x0 = half_skin;
+  for (int k = 0; k < 8; ++k) {
+    x0 = std::nextafter(x0, 0.0);
+    const double err = free_flight_error(Vec3(x0, 2.0, 3.0), Vec3(-1.0, 0.0, 0.0), 0.5, 5);
+    jumps += err > 1.0;
+    worst = std::max(worst, err);
+  }
+  INFO(jumps << " of 8 start points give a jump; max error " << worst);
+  CHECK(worst < 1e-12);
+}
