@@ -1,9 +1,10 @@
 #pragma once
-// Cell list over the periodic box: cubic cells of side >= the largest contact distance, so
-// that every pair that can touch before either particle leaves its cell sits in neighbouring
-// cells. Doubly linked lists per cell; the cell of a particle is state (never re-derived from
-// a rounded position).
+// Cell list over the periodic box: cubic cells of side >= the largest search distance, so that
+// every pair closer than that sits in neighbouring cells. Doubly linked lists per cell; the cell
+// of a particle is state (never re-derived from a rounded position).
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -17,16 +18,18 @@ class CellList {
  public:
   static constexpr int32_t empty = -1;
 
-  // At least 4 cells per side are required so that the minimum image of a neighbour pair is
-  // unambiguous while both stay in their cells (separations stay below 2 cells <= L/2).
-  CellList(const Box& box, double max_contact_distance, std::size_t n_particles)
-      : box_(box) {
-    const int n = static_cast<int>(box.edge / max_contact_distance);
-    if (n < 4)
+  // Cells of side >= min_side (the largest distance searched for), at least 4 per side so
+  // that the 27 neighbour cells are distinct and every searched pair is far closer than L/2;
+  // at most about one cell per particle, so dilute systems do not pay for empty cells.
+  CellList(const Box& box, double min_side, std::size_t n_particles) : box_(box) {
+    const int fit = static_cast<int>(box.edge / min_side);
+    if (fit < 4)
       throw std::invalid_argument(
           "box too small for the cell list: edge L = " + std::to_string(box.edge) +
-          " must be at least 4 contact distances (" + std::to_string(4 * max_contact_distance) +
+          " must be at least 4 neighbour-search distances (" + std::to_string(4 * min_side) +
           "); use more particles");
+    const int sparse = std::max(4, static_cast<int>(std::cbrt(static_cast<double>(n_particles))));
+    const int n = std::min(fit, sparse);
     per_side_ = n;
     side_ = box.edge / n;
     head_.assign(static_cast<std::size_t>(n) * n * n, empty);
@@ -56,12 +59,17 @@ class CellList {
     return index(c[0], c[1], c[2]);
   }
 
+  // Keeps each cell's list sorted by particle id, so that iteration order depends only on the
+  // set of particles in a cell, never on history (restarts reproduce it exactly).
   void insert(uint32_t i, uint32_t c) {
     cell_[i] = c;
-    prev_[i] = empty;
-    next_[i] = head_[c];
-    if (head_[c] != empty) prev_[head_[c]] = static_cast<int32_t>(i);
-    head_[c] = static_cast<int32_t>(i);
+    const auto id = static_cast<int32_t>(i);
+    int32_t before = empty, after = head_[c];
+    while (after != empty && after < id) before = after, after = next_[after];
+    prev_[i] = before;
+    next_[i] = after;
+    if (before != empty) next_[before] = id; else head_[c] = id;
+    if (after != empty) prev_[after] = id;
   }
   void remove(uint32_t i) {
     if (prev_[i] != empty)

@@ -17,6 +17,11 @@ class NeighbourLists {
   uint32_t count(uint32_t i) const { return count_[i]; }
   uint32_t capacity() const { return capacity_; }
 
+  // Appends j to i's list only (restoring saved lists, which are symmetric as a whole).
+  void append(uint32_t i, uint32_t j) {
+    if (count_[i] == capacity_) grow();
+    push(i, j);
+  }
   // Adds j to i's list and i to j's list.
   void link(uint32_t i, uint32_t j) {
     if (count_[i] == capacity_ || count_[j] == capacity_) grow();

@@ -25,10 +25,22 @@ void check_options(const SimulationOptions& o) {
 
 double max_contact_distance(const ParticleState& s) { return 2.0 * s.max_radius(); }
 
-double checked_skin(const ParticleState& s, double skin_fraction) {
+// Skin of the near-neighbour lists: skin_fraction contact distances, widened in dilute systems
+// so that a list holds about 8 particles (lists are then rebuilt rarely), and narrowed where
+// the box is too small for the cell list of the list centres (4 cells of contact + skin).
+double choose_neighbour_skin(const ParticleState& s, const Box& box, double skin_fraction) {
   if (!(skin_fraction > 0.0) || !(skin_fraction <= 1.0))
     throw std::invalid_argument("neighbour skin must lie in (0, 1] contact distances");
-  return skin_fraction * max_contact_distance(s);
+  const double contact = max_contact_distance(s);
+  const double density = static_cast<double>(s.size()) / box.volume();
+  const double reach_for_8 = std::cbrt(8.0 * 3.0 / (4.0 * pi * density));
+  const double skin = std::min(std::max(skin_fraction * contact, reach_for_8 - contact),
+                               box.edge / 4.0 * (1.0 - 1e-9) - contact);
+  if (!(skin > 0.02 * contact))
+    throw std::invalid_argument("box too small: edge L = " + std::to_string(box.edge) +
+                                " must exceed 4 contact distances (" +
+                                std::to_string(4 * contact) + "); use more particles");
+  return skin;
 }
 
 }  // namespace
@@ -37,7 +49,7 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
     : state_(std::move(particles)),
       box_(box),
       options_(std::move(options)),
-      skin_(checked_skin(state_, options_.neighbour_skin)),
+      skin_(choose_neighbour_skin(state_, box_, options_.neighbour_skin)),
       cells_(box_, max_contact_distance(state_) + skin_, state_.size()),
       neighbours_(state_.size(), 16),
       queue_(&event_time_) {
@@ -50,7 +62,7 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
   for (double t : state_.local_time)
     if (t != now_) throw std::invalid_argument("all particles must start at the same time");
   orientation_reference_ = now_;
-  spins_change_ = changes_spins(options_.rule) || std::isfinite(options_.rotational_redraw_interval);
+  initialise_flags();
   list_centre_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     state_.position[i] = box_.wrap(state_.position[i]);
@@ -74,13 +86,103 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
   predict_all();
 }
 
+void Simulation::initialise_flags() {
+  rule_changes_spins_ = changes_spins(options_.rule);
+  spins_change_ = rule_changes_spins_ || std::isfinite(options_.rotational_redraw_interval);
+}
+
+EngineState Simulation::checkpoint() const {
+  EngineState e;
+  e.particles = state_;
+  e.box_edge = box_.edge;
+  e.time = now_;
+  e.horizon = horizon_;
+  e.next_redraw_index = next_redraw_index_;
+  e.orientation_reference = orientation_reference_;
+  e.skin = skin_;
+  e.list_centre = list_centre_;
+  for (uint32_t i = 0; i < size(); ++i) {
+    e.neighbour_count.push_back(neighbours_.count(i));
+    e.neighbour_ids.insert(e.neighbour_ids.end(), neighbours_.begin(i), neighbours_.end(i));
+  }
+  e.event_time = event_time_;
+  e.event_partner = event_partner_;
+  e.partner_count = partner_count_;
+  e.collision_count = collision_count_;
+  e.last_collision = last_collision_;
+  e.spin_epoch = spin_epoch_;
+  e.counters = counters_;
+  return e;
+}
+
+Simulation Simulation::resume(EngineState state, SimulationOptions options) {
+  return Simulation(ResumeTag{}, std::move(state), std::move(options));
+}
+
+Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
+    : state_(std::move(e.particles)),
+      box_(e.box_edge),
+      options_(std::move(options)),
+      skin_(e.skin),
+      cells_(box_, max_contact_distance(state_) + skin_, state_.size()),
+      neighbours_(state_.size(), 16),
+      queue_(&event_time_) {
+  state_.check_consistent();
+  check_options(options_);
+  const std::size_t n = state_.size();
+  const auto bad = [](const std::string& what) {
+    throw std::invalid_argument("inconsistent checkpoint: " + what);
+  };
+  if (n < 2) bad("fewer than two particles");
+  if (e.list_centre.size() != n || e.neighbour_count.size() != n || e.event_time.size() != n ||
+      e.event_partner.size() != n || e.partner_count.size() != n || e.collision_count.size() != n)
+    bad("per-particle arrays of different lengths");
+  if (!(e.skin > 0.0)) bad("neighbour skin not positive");
+  if (e.last_collision.size() != (options_.tc_time > 0.0 ? n : 0))
+    bad("TC-model data do not match the TC time of the options");
+  if (e.spin_epoch.size() != (std::isfinite(options_.rotational_redraw_interval) ? n : 0))
+    bad("rotational redraw data do not match dt_r of the options");
+  if (std::isfinite(options_.translational_redraw_interval) != std::isfinite(e.horizon))
+    bad("Brownian horizon does not match dt_t of the options");
+  now_ = e.time;
+  horizon_ = e.horizon;
+  next_redraw_index_ = e.next_redraw_index;
+  orientation_reference_ = e.orientation_reference;
+  list_centre_ = std::move(e.list_centre);
+  std::size_t offset = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!(state_.local_time[i] <= now_)) bad("a particle's local time lies after the current time");
+    if (!(box_.wrap(list_centre_[i]) == list_centre_[i])) bad("list centre outside the box");
+    cells_.insert(i, cells_.cell_at(list_centre_[i]));
+    if (offset + e.neighbour_count[i] > e.neighbour_ids.size()) bad("neighbour lists truncated");
+    for (uint32_t k = 0; k < e.neighbour_count[i]; ++k) {
+      const uint32_t j = e.neighbour_ids[offset++];
+      if (j >= n || j == i) bad("neighbour id out of range");
+      neighbours_.append(i, j);
+    }
+    const uint32_t partner = e.event_partner[i];
+    if (partner > n && partner != no_event) bad("event partner out of range");
+  }
+  if (offset != e.neighbour_ids.size()) bad("neighbour lists longer than their counts");
+  event_time_ = std::move(e.event_time);
+  event_partner_ = std::move(e.event_partner);
+  partner_count_ = std::move(e.partner_count);
+  collision_count_ = std::move(e.collision_count);
+  last_collision_ = std::move(e.last_collision);
+  spin_epoch_ = std::move(e.spin_epoch);
+  counters_ = e.counters;
+  initialise_flags();
+  check_no_overlaps();
+  queue_.rebuild();
+}
+
 void Simulation::check_no_overlaps() const {
   for (uint32_t i = 0; i < size(); ++i)
     cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3&) {
       if (j <= i) return;
       const Vec3 dr = separation(i, j);
       const double sigma = state_.radius[i] + state_.radius[j];
-      if (dr.squaredNorm() < sigma * sigma)
+      if (dr.norm() < sigma * (1.0 - 1e-9))  // touching pairs (rounding) are valid
         throw std::invalid_argument("overlapping particles " + std::to_string(i) + " and " +
                                     std::to_string(j) + ": distance " +
                                     std::to_string(dr.norm()) + " < contact distance " +
@@ -164,9 +266,9 @@ void Simulation::rebuild_list(uint32_t i) {
   for (int k = 0; k < 3; ++k) {
     if (r[k] >= box_.edge) r[k] -= box_.edge, ++state_.image[i][k];
     if (r[k] < 0.0) r[k] += box_.edge, --state_.image[i][k];
+    if (r[k] >= box_.edge) r[k] = 0.0, ++state_.image[i][k];  // -ulp + L rounded up to L
   }
-  list_centre_[i] = box_.wrap(r);
-  r = list_centre_[i];
+  list_centre_[i] = r;
   neighbours_.unlink_all(i);
   cells_.move(i, cells_.cell_at(list_centre_[i]));
   cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3& shift) {
@@ -265,16 +367,19 @@ void Simulation::execute_collision(uint32_t i, uint32_t j) {
   }
   const Vec3 dp = collision_impulse(elastic ? elastic_limit() : options_.rule, pair);
   const PostCollision after = apply_impulse(pair, dp);
-  const double energy_before =
-      0.5 * (pair.mass_i * pair.velocity_i.squaredNorm() + pair.mass_j * pair.velocity_j.squaredNorm() +
-             pair.inertia_i * pair.spin_i.squaredNorm() + pair.inertia_j * pair.spin_j.squaredNorm());
   state_.velocity[i] = after.velocity_i;
   state_.velocity[j] = after.velocity_j;
-  state_.spin[i] = after.spin_i;
-  state_.spin[j] = after.spin_j;
+  if (rule_changes_spins_ && !elastic) {  // otherwise only rounding would change the spins
+    state_.spin[i] = after.spin_i;
+    state_.spin[j] = after.spin_j;
+  }
+  const auto kinetic_energy = [&](const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj) {
+    return 0.5 * (pair.mass_i * vi.squaredNorm() + pair.mass_j * vj.squaredNorm() +
+                  pair.inertia_i * wi.squaredNorm() + pair.inertia_j * wj.squaredNorm());
+  };
+  const double energy_before = kinetic_energy(pair.velocity_i, pair.velocity_j, pair.spin_i, pair.spin_j);
   const double energy_after =
-      0.5 * (pair.mass_i * after.velocity_i.squaredNorm() + pair.mass_j * after.velocity_j.squaredNorm() +
-             pair.inertia_i * after.spin_i.squaredNorm() + pair.inertia_j * after.spin_j.squaredNorm());
+      kinetic_energy(after.velocity_i, after.velocity_j, state_.spin[i], state_.spin[j]);
   counters_.energy_change += energy_after - energy_before;
   counters_.virial += dr.dot(dp);
   counters_.elastic_tc_collisions += elastic;

@@ -38,7 +38,7 @@ struct SimulationOptions {
   double rotational_redraw_interval = infinity;      // dt_r; infinity = no rotational bath
   double tc_time = 0.0;  // TC model: a collision within tc_time of a particle's last one is elastic
   uint64_t seed = 0;     // seeds the Brownian redraws
-  double neighbour_skin = 0.2;  // near-neighbour list skin, in units of the largest contact distance
+  double neighbour_skin = 0.4;  // minimum near-neighbour list skin, in largest contact distances
 };
 
 struct SimulationCounters {
@@ -53,9 +53,36 @@ struct SimulationCounters {
   double energy_change = 0.0;       // kinetic energy change summed over collisions
 };
 
+// Everything a Simulation needs to continue bit for bit: the lazy particle state and the
+// engine's own bookkeeping (a checkpoint). Produced by Simulation::checkpoint(), consumed by
+// Simulation::resume(); the I/O layer stores it verbatim.
+struct EngineState {
+  ParticleState particles;                 // positions at each particle's local time
+  double box_edge = 0.0;
+  double time = 0.0;
+  double horizon = infinity;
+  uint64_t next_redraw_index = 1;
+  double orientation_reference = 0.0;
+  double skin = 0.0;
+  std::vector<Vec3> list_centre;
+  std::vector<uint32_t> neighbour_count;   // per particle
+  std::vector<uint32_t> neighbour_ids;     // concatenated lists, in their exact order
+  std::vector<double> event_time;
+  std::vector<uint32_t> event_partner;
+  std::vector<uint32_t> partner_count;
+  std::vector<uint32_t> collision_count;
+  std::vector<double> last_collision;      // empty without the TC model
+  std::vector<uint64_t> spin_epoch;        // empty without rotational redraws
+  SimulationCounters counters;
+};
+
 class Simulation {
  public:
   Simulation(ParticleState particles, Box box, SimulationOptions options);
+  // Continues a checkpointed run; the options must be those of the run that wrote it (checked
+  // where the state shows them). Throws std::invalid_argument for an inconsistent state.
+  static Simulation resume(EngineState state, SimulationOptions options);
+  EngineState checkpoint() const;
 
   // Executes every event before t_end (and a redraw falling exactly on t_end) and sets time() =
   // t_end. Splitting a run into several calls gives bitwise the same trajectory.
@@ -69,6 +96,7 @@ class Simulation {
   const Box& box() const { return box_; }
   const SimulationOptions& options() const { return options_; }
   const SimulationCounters& counters() const { return counters_; }
+  double neighbour_skin() const { return skin_; }  // in length units
   void reset_counters() { counters_ = SimulationCounters{}; }
 
   // Observation at time(): none of these change the trajectory.
@@ -92,6 +120,9 @@ class Simulation {
 
  private:
   static constexpr uint32_t no_event = UINT32_MAX;
+  struct ResumeTag {};
+  Simulation(ResumeTag, EngineState state, SimulationOptions options);
+  void initialise_flags();
 
   void advance(uint32_t i, double t);                 // free flight of i to time t
   void rotate_free(Quat& q, const Vec3& w, double dt) const;
@@ -126,6 +157,7 @@ class Simulation {
   double now_ = 0.0;
   double horizon_ = infinity;                 // predictions never reach past this time
   uint64_t next_redraw_index_ = 1;            // next translational redraw at index * dt_t
+  bool rule_changes_spins_ = false;
   bool spins_change_ = false;                 // orientations tracked per particle
   double orientation_reference_ = 0.0;        // where spins never change: q valid here
 };

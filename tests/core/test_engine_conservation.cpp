@@ -84,7 +84,7 @@ void check_conservation(ParticleState s, double phi, uint64_t seed) {
   CHECK(worst_de < 1e-10 * e0);
   CHECK(std::abs(c.energy_change) < 1e-10 * e0);
   // Smooth collisions never touch spins (physics.md sec. 3, beta = -1). Bitwise constancy is
-  // tested separately below ([!mayfail], see there); here only to rounding.
+  // tested separately below; here only to rounding.
   CHECK(std::abs(sim.rotational_kinetic_energy() - erot0) < 1e-12 * erot0);
   // No pair closer than sigma (1 - 1e-10) (physics.md sec. 7).
   CHECK(worst_ratio >= 1.0 - 1e-10);
@@ -103,14 +103,11 @@ TEST_CASE("engine: smooth elastic run conserves momentum and energy, no overlaps
   check_conservation(binary_mixture(500), 0.3, 202);
 }
 
-// Engine bug (rounding level), see the report: smooth collisions (dp parallel to n) should leave
-// every spin bitwise unchanged (physics.md sec. 3 and 7: "beta = -1 leaves spins unchanged";
-// SmoothRule's doc: "spins are untouched"), and the engine relies on it: changes_spins(SmoothRule)
-// is false, so Simulation::orientation() rotates the t = 0 orientation with the *current* spin.
-// But Simulation::execute_collision (src/core/simulation.cpp) always stores after.spin_i/j from
-// apply_impulse, whose w' = w - (a/I) n x dp, with dp = s n rounded componentwise, gives
-// n x dp = O(eps |dp|) != 0: every collision kicks both spins by ~1e-16 relative.
-TEST_CASE("engine: smooth collisions leave spins bitwise unchanged", "[engine][!mayfail]") {
+// Smooth collisions (dp parallel to n) must leave every spin bitwise unchanged (physics.md
+// sec. 3 and 7: "beta = -1 leaves spins unchanged"), and the engine relies on it:
+// Simulation::orientation() rotates the start orientation with the current spin. Storing
+// apply_impulse's w' = w - (a/I) n x dp would kick spins by rounding (n x dp = O(eps |dp|)).
+TEST_CASE("engine: smooth collisions leave spins bitwise unchanged", "[engine]") {
   ParticleState s = binary_mixture(256);
   const Box box = place_on_fcc_lattice(s, 0.3, 303);
   assign_maxwell_boltzmann(s, kT, 304);
@@ -134,14 +131,17 @@ namespace {
 
 // Two free particles (too far apart to collide) in a box of edge 10: returns the largest
 // |unwrapped displacement of particle 0 - v t| over the run.
-double free_flight_error(const Vec3& r0, const Vec3& v0, double t_end, int samples) {
+Simulation two_free_particles(const Vec3& r0, const Vec3& v0) {
   ParticleState s = ParticleState::uniform(2, 0.7, 2.3, 0.4);
   s.position[0] = r0, s.velocity[0] = v0;
   s.position[1] = r0 + Vec3(5.0, 5.0, 5.0), s.velocity[1] = v0;  // same velocity: never meet
   SimulationOptions options;
   options.kT = kT;
-  options.neighbour_skin = 0.2;  // list exits at |r - centre| = 0.1 (2 a) = 0.14
-  Simulation sim(std::move(s), Box(10.0), options);
+  return Simulation(std::move(s), Box(10.0), options);
+}
+
+double free_flight_error(const Vec3& r0, const Vec3& v0, double t_end, int samples) {
+  Simulation sim = two_free_particles(r0, v0);
   const Vec3 u0 = sim.unwrapped_position(0);
   double worst = 0.0;
   for (int k = 1; k <= samples; ++k) {
@@ -160,14 +160,13 @@ TEST_CASE("engine: unwrapped positions follow free flight across many box crossi
   CHECK(err < 1e-9);  // positions ~400 in magnitude: rounding ~1e-13 per step, 1e4 steps
 }
 
-// Engine bug, see the report: Simulation::rebuild_list (src/core/simulation.cpp) folds a
-// coordinate r < 0 by r += L and --image; for -ulp(L)/2 < r < 0 the sum rounds to exactly L,
-// and the following box_.wrap(r) maps L to 0 without restoring the image counter, so the
-// unwrapped position jumps by -L. Here particle 0 starts a few ulps below skin/2 = 0.14 from
-// the face x = 0 and moves in -x, so its first list exit lands a few ulps below x = 0.
+// Regression: a list rebuild folds a coordinate r < 0 by r += L and --image; for
+// -ulp(L)/2 < r < 0 the sum rounds to exactly L, which must count as one more image, not fold
+// silently to 0 (the unwrapped position would jump by -L). Particle 0 starts a few ulps below
+// skin/2 from the face x = 0 and moves in -x, so its first list exit lands a few ulps below 0.
 TEST_CASE("engine: unwrapped position has no jump when a list exit lands just below a face",
-          "[engine][!mayfail]") {
-  const double half_skin = 0.5 * (0.2 * (2.0 * 0.7));
+          "[engine]") {
+  const double half_skin = 0.5 * two_free_particles(Vec3(1, 2, 3), Vec3(-1, 0, 0)).neighbour_skin();
   int jumps = 0;
   double worst = 0.0;
   double x0 = half_skin;
