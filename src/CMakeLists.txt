@@ -11,4 +11,24 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/core/version.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.hpp @ONLY)
 target_include_directories(edbd_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
+# Layer 2: analysis library (observables of trajectories; no simulation code).
+file(GLOB EDBD_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp)
+add_library(edbd_analysis STATIC ${EDBD_ANALYSIS_SOURCES})
+target_link_libraries(edbd_analysis PUBLIC edbd_core)
+
+# Layer 2: command-line and config layer shared by the stage programs.
+find_package(yaml-cpp REQUIRED)
+file(GLOB EDBD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_library(edbd_cli STATIC ${EDBD_CLI_SOURCES})
+target_link_libraries(edbd_cli PUBLIC edbd_core yaml-cpp)
+
+# Layer 2: I/O (HDF5 state files, H5MD trajectories, extended XYZ export).
+enable_language(C)  # FindHDF5 probes the C compiler wrapper
+find_package(HDF5 REQUIRED COMPONENTS C)
+file(GLOB EDBD_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+add_library(edbd_io STATIC ${EDBD_IO_SOURCES})
+target_include_directories(edbd_io PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(edbd_io PUBLIC ${HDF5_C_DEFINITIONS})
+target_link_libraries(edbd_io PUBLIC edbd_core ${HDF5_C_LIBRARIES})
+
 add_subdirectory(tools)

@@ -2,7 +2,7 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 # One test executable per source layer; every TEST_CASE becomes its own CTest test.
-foreach(layer core theory)
+foreach(layer core theory cli io analysis)
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(layer_tests)
     add_executable(test_${layer} ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp ${layer_tests})
@@ -10,3 +10,18 @@ foreach(layer core theory)
     catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: " PROPERTIES TIMEOUT 900)
   endif()
 endforeach()
+if(TARGET test_analysis)
+  target_link_libraries(test_analysis PRIVATE edbd_analysis)
+endif()
+if(TARGET test_cli)
+  target_link_libraries(test_cli PRIVATE edbd_cli)
+endif()
+if(TARGET test_io)
+  target_link_libraries(test_io PRIVATE edbd_io)
+  # MDAnalysis (Debian's python3-mdanalysis) reads an H5MD file written by test_io; skipped (77)
+  # when /usr/bin/python3 lacks MDAnalysis or h5py.
+  add_test(NAME "io: MDAnalysis reads the H5MD trajectory"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/check_mdanalysis.py
+                   $<TARGET_FILE:test_io> ${CMAKE_CURRENT_BINARY_DIR}/io_mdanalysis_sample.h5md)
+  set_tests_properties("io: MDAnalysis reads the H5MD trajectory" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -1,7 +1,8 @@
 #pragma once
 // Event calendar: one pending event per particle, ordered by (time, particle id) so that ties
-// are broken deterministically. Indexed binary heap: O(log N) per update, O(N) bulk rebuild,
-// memory fixed at two 32-bit indices per particle (it can never grow).
+// are broken deterministically. Indexed binary heap holding a copy of each key next to its id
+// (sifting never touches the per-particle arrays: cache-friendly for large N): O(log N) per
+// update, O(N) bulk rebuild, memory fixed at one entry per particle (it can never grow).
 #include <cstdint>
 #include <vector>
 
@@ -17,18 +18,19 @@ class EventQueue {
     const uint32_t n = static_cast<uint32_t>(times_->size());
     heap_.resize(n);
     slot_.resize(n);
-    for (uint32_t i = 0; i < n; ++i) heap_[i] = i, slot_[i] = i;
+    for (uint32_t i = 0; i < n; ++i) heap_[i] = {(*times_)[i], i}, slot_[i] = i;
     for (uint32_t k = n / 2; k-- > 0;) sift_down(k);
   }
   // The key of particle i changed: restore heap order.
   void update(uint32_t i) {
     const uint32_t k = slot_[i];
-    if (k > 0 && before(i, heap_[(k - 1) / 2]))
+    heap_[k].time = (*times_)[i];
+    if (k > 0 && before(heap_[k], heap_[(k - 1) / 2]))
       sift_up(k);
     else
       sift_down(k);
   }
-  uint32_t top() const { return heap_[0]; }
+  uint32_t top() const { return heap_[0].id; }
   bool empty() const { return heap_.empty(); }
   std::size_t size() const { return heap_.size(); }
 
@@ -37,42 +39,48 @@ class EventQueue {
     for (uint32_t k = 1; k < heap_.size(); ++k)
       if (before(heap_[k], heap_[(k - 1) / 2])) return false;
     for (uint32_t k = 0; k < heap_.size(); ++k)
-      if (slot_[heap_[k]] != k) return false;
+      if (slot_[heap_[k].id] != k || heap_[k].time != (*times_)[heap_[k].id]) return false;
     return true;
+  }
+  std::size_t memory_bytes() const {
+    return heap_.capacity() * sizeof(Entry) + slot_.capacity() * sizeof(uint32_t);
   }
 
  private:
-  bool before(uint32_t a, uint32_t b) const {
-    const double ta = (*times_)[a], tb = (*times_)[b];
-    return ta < tb || (ta == tb && a < b);
+  struct Entry {
+    double time;
+    uint32_t id;
+  };
+  static bool before(const Entry& a, const Entry& b) {
+    return a.time < b.time || (a.time == b.time && a.id < b.id);
   }
-  void place(uint32_t k, uint32_t id) { heap_[k] = id, slot_[id] = k; }
+  void place(uint32_t k, const Entry& e) { heap_[k] = e, slot_[e.id] = k; }
   void sift_up(uint32_t k) {
-    const uint32_t id = heap_[k];
+    const Entry e = heap_[k];
     while (k > 0) {
       const uint32_t parent = (k - 1) / 2;
-      if (!before(id, heap_[parent])) break;
+      if (!before(e, heap_[parent])) break;
       place(k, heap_[parent]);
       k = parent;
     }
-    place(k, id);
+    place(k, e);
   }
   void sift_down(uint32_t k) {
     const uint32_t n = static_cast<uint32_t>(heap_.size());
-    const uint32_t id = heap_[k];
+    const Entry e = heap_[k];
     for (;;) {
       uint32_t child = 2 * k + 1;
       if (child >= n) break;
       if (child + 1 < n && before(heap_[child + 1], heap_[child])) ++child;
-      if (!before(heap_[child], id)) break;
+      if (!before(heap_[child], e)) break;
       place(k, heap_[child]);
       k = child;
     }
-    place(k, id);
+    place(k, e);
   }
 
   const std::vector<double>* times_;
-  std::vector<uint32_t> heap_;  // heap_[k] = particle at heap slot k
+  std::vector<Entry> heap_;     // heap_[k] = key and particle at heap slot k
   std::vector<uint32_t> slot_;  // slot_[i] = heap slot of particle i
 };
 

@@ -27,7 +27,9 @@ double sphere_volume(const ParticleState& s) {
   return v;
 }
 
-Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed) {
+Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed, double displacement_fraction) {
+  if (!(displacement_fraction >= 0.0) || !(displacement_fraction <= 1.0))
+    throw std::invalid_argument("FCC displacement fraction must lie in [0, 1]");
   const std::size_t n_particles = s.size();
   const auto cells = static_cast<std::size_t>(std::llround(std::cbrt(n_particles / 4.0)));
   if (n_particles == 0 || 4 * cells * cells * cells != n_particles)
@@ -36,8 +38,8 @@ Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed) {
   const Box box = box_for_packing_fraction(sphere_volume(s), phi);
   const double lattice = box.edge / static_cast<double>(cells);
   const double r_max = std::sqrt(2.0) * lattice / 4.0;  // half the nearest-neighbour distance
-  const double displacement = r_max - s.max_radius();
-  if (displacement < 0.0)
+  const double displacement = displacement_fraction * (r_max - s.max_radius());
+  if (r_max < s.max_radius())
     throw std::invalid_argument("phi = " + std::to_string(phi) +
                                 " is above FCC close packing for these radii");
   static const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};

@@ -12,10 +12,11 @@ namespace edbd {
 double sphere_volume(const ParticleState& s);
 
 // FCC lattice of N = 4 n^3 sites in the cubic box of packing fraction phi, each particle
-// displaced uniformly inside a ball of radius r_max - a_max, r_max = half the nearest-neighbour
-// distance, which can never overlap. Throws for N not of the form 4 n^3 or phi above what the
+// displaced uniformly inside a ball of radius f (r_max - a_max), r_max = half the
+// nearest-neighbour distance and f = displacement_fraction in [0, 1], which can never overlap. Throws for N not of the form 4 n^3 or phi above what the
 // lattice holds for these radii.
-Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed);
+Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed,
+                         double displacement_fraction = 1.0);
 
 // Random sequential insertion in the box of packing fraction phi; throws when a particle cannot
 // be placed within max_attempts tries (insertion jams near phi ~ 0.38; use it below ~0.3).

@@ -431,32 +431,46 @@ void Simulation::translational_redraw() {
   predict_all();
 }
 
-void Simulation::run_until(double t_end) {
+void Simulation::run_until(double t_end) { run_until(t_end, UINT64_MAX); }
+
+bool Simulation::run_until(double t_end, uint64_t max_collisions) {
   if (!(t_end >= now_) || std::isnan(t_end))
     throw std::invalid_argument("run_until: target time " + std::to_string(t_end) +
                                 " lies before the current time " + std::to_string(now_));
+  const uint64_t limit = UINT64_MAX - counters_.collisions < max_collisions
+                             ? UINT64_MAX
+                             : counters_.collisions + max_collisions;
   for (;;) {
     const double stop = std::min(t_end, horizon_);
-    while (execute_next_event_before(stop)) {
+    while (counters_.collisions < limit && execute_next_event_before(stop)) {
     }
-    if (horizon_ <= t_end) {
-      now_ = horizon_;
-      translational_redraw();
-    } else {
-      break;
-    }
+    if (counters_.collisions >= limit) return false;
+    if (horizon_ > t_end) break;
+    now_ = horizon_;
+    translational_redraw();
   }
   now_ = t_end;
+  return true;
 }
 
 void Simulation::run_collisions(uint64_t count) {
   const uint64_t target = counters_.collisions + count;
+  // A system that has stopped colliding (e.g. cooled to rest) would otherwise loop forever.
+  const uint64_t patience = 1000 * size() + 100000;
+  uint64_t events_since_collision = 0, last = counters_.collisions;
   while (counters_.collisions < target) {
     if (!execute_next_event_before(horizon_)) {
       if (!std::isfinite(horizon_))
         throw std::runtime_error("run_collisions: no further event (all particles at rest?)");
       now_ = horizon_;
       translational_redraw();
+    }
+    if (counters_.collisions != last) {
+      last = counters_.collisions, events_since_collision = 0;
+    } else if (++events_since_collision > patience) {
+      throw std::runtime_error("run_collisions: no collision in " + std::to_string(patience) +
+                               " events; the system has stopped colliding (kinetic energy " +
+                               std::to_string(translational_kinetic_energy()) + ")");
     }
   }
 }
@@ -492,6 +506,20 @@ Quat Simulation::orientation(uint32_t i) const {
   uint64_t epoch = spin_epoch_.empty() ? 0 : spin_epoch_[i];
   advance_rotation(i, q, w, epoch, state_.local_time[i], now_);
   return q;
+}
+
+ParticleState Simulation::snapshot() const {
+  ParticleState s = state_;
+  for (uint32_t i = 0; i < size(); ++i) {
+    const Vec3 r = unwrapped_position(i);
+    s.position[i] = box_.wrap(r);
+    for (int k = 0; k < 3; ++k)
+      s.image[i][k] = static_cast<int32_t>(std::llround((r[k] - s.position[i][k]) / box_.edge));
+    s.spin[i] = spin(i);
+    s.orientation[i] = orientation(i);
+    s.local_time[i] = now_;
+  }
+  return s;
 }
 
 double Simulation::translational_kinetic_energy() const {
@@ -531,7 +559,7 @@ std::size_t Simulation::memory_bytes() const {
          bytes(s.orientation) + cells_.memory_bytes() + bytes(list_centre_) +
          neighbours_.memory_bytes() + bytes(event_time_) +
          bytes(event_partner_) + bytes(partner_count_) + bytes(collision_count_) +
-         bytes(last_collision_) + bytes(spin_epoch_) + 2 * size() * sizeof(uint32_t) +
+         bytes(last_collision_) + bytes(spin_epoch_) + queue_.memory_bytes() +
          sizeof(*this);
 }
 

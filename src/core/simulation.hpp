@@ -87,6 +87,9 @@ class Simulation {
   // Executes every event before t_end (and a redraw falling exactly on t_end) and sets time() =
   // t_end. Splitting a run into several calls gives bitwise the same trajectory.
   void run_until(double t_end);
+  // As run_until, but also stops right after max_collisions collisions (time() is then that
+  // collision's time); true when t_end was reached. Chunked calls give the same trajectory.
+  bool run_until(double t_end, uint64_t max_collisions);
   // Executes events until `count` more collisions have happened; time() is then the time of the
   // last one.
   void run_collisions(uint64_t count);
@@ -113,6 +116,9 @@ class Simulation {
   Vec3 total_momentum() const;
   // min over listed pairs of |r_ij| / (a_i + a_j) at time(); >= 1 for a valid state.
   double min_separation_ratio() const;
+  // A copy of the particle state with every particle at time(): positions folded, spins and
+  // orientations advanced (what a plain state file stores).
+  ParticleState snapshot() const;
   // The lazy internal state (positions at local times), for checkpoints.
   const ParticleState& lazy_state() const { return state_; }
   // Memory held by the engine, for the benchmark's bytes-per-particle figure.

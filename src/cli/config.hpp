@@ -1,0 +1,236 @@
+#pragma once
+// Run configuration of the stage programs (init, equilibrate, produce): a typed registry of every
+// run parameter, YAML loading with strict key checking, --set overrides, validation and the
+// builders of the engine's option types.
+//
+// A config is a YAML mapping of sections to mappings of keys to scalars, e.g.
+//
+//   system:   {n_particles: 1372, packing_fraction: 0.3}
+//   dynamics: {mode: brownian, rule: coulomb, friction: 0.5}
+//
+// Every key missing from a file keeps its default (see parameters() or `--print-config`, which
+// prints each parameter with its unit, range and meaning). Units: the program's unit system is
+// set by system.radius (length), system.mass (mass) and system.kT (energy); time is in
+// length * sqrt(mass / energy). sigma = 2 * radius is the contact distance.
+//
+// Layers of checking:
+//   1. parse time (load_config, apply_override, set_value): unknown section or key, wrong type,
+//      and the range of each value on its own (e.g. e_n in [0, 1]); errors name the key and
+//      the file (with line) or the override;
+//   2. validate(const Config&): everything that involves several keys (random close packing for
+//      disordered starts, N = 4 n^3 for fcc, parameters the chosen collision rule would ignore,
+//      ...), and the single-key ranges again (the structs are plain and may be edited in code).
+// All errors are ConfigError (a std::invalid_argument) with a one-line message.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/collision_rules.hpp"
+#include "core/compression.hpp"
+#include "core/particles.hpp"
+#include "core/simulation.hpp"
+
+namespace edbd::cli {
+
+// Bad command line or bad configuration: run_program exits with status 2 for these.
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+class ConfigError : public UsageError {
+ public:
+  using UsageError::UsageError;
+};
+
+// Random close packing of monodisperse hard spheres: no disordered start goes above it.
+inline constexpr double random_close_packing = 0.64;
+// Close packing of spheres, pi / (3 sqrt 2) = 0.7405: the configuration range ends below it.
+inline constexpr double max_packing_fraction = 0.74;
+
+enum class InitMethod { fcc, random, compress };
+enum class DynamicsMode { brownian, newtonian };
+enum class RuleKind {
+  smooth,             // SmoothRule{e_n}
+  walton,             // WaltonRule{e_n, mu, beta_0}, general three-parameter rule
+  coulomb,            // coulomb_rule(mu, e_n, beta_0), finite mu
+  constant_beta,      // WaltonRule{e_n, infinity, beta}: always sticking with constant beta
+  perfectly_rough,    // WaltonRule{1, infinity, 1}: elastic Pidduck spheres
+  thesis_coulomb,     // ThesisCoulombRule{mu, gamma_0}: REPRODUCTION ONLY (wrong physics)
+  energy_conserving,  // EnergyConservingRule{g'}
+};
+enum class EquilibrationDynamics { newtonian_elastic, production };
+
+struct SystemConfig {
+  uint64_t n_particles = 1372;
+  double packing_fraction = 0.3;
+  double radius = 1.0;
+  double mass = 1.0;
+  double inertia_factor = 0.4;
+  double kT = 1.0;
+  bool operator==(const SystemConfig&) const = default;
+};
+
+struct InitConfig {
+  InitMethod method = InitMethod::fcc;
+  double fcc_displacement = 1.0;
+  uint64_t random_max_attempts = 100000000;
+  double random_max_packing_fraction = 0.38;
+  double compress_initial_packing_fraction = 0.2;
+  double compress_collisions_per_particle = 0.5;
+  double compress_gap_fraction = 0.9;
+  uint64_t compress_max_steps = 200000;
+  double compress_max_packing_fraction = 0.6;
+  bool operator==(const InitConfig&) const = default;
+};
+
+struct DynamicsConfig {
+  DynamicsMode mode = DynamicsMode::brownian;
+  double dt_t = 0.01;
+  double dt_r = 0.003;
+  RuleKind rule = RuleKind::smooth;
+  double normal_restitution = 1.0;
+  double friction = 0.0;
+  double max_tangential_restitution = 1.0;
+  double tangential_restitution = 1.0;
+  double impulse_angle = 0.0;
+  double thesis_cutoff_angle = 0.8 * pi;
+  double tc_time = 0.0;
+  double neighbour_skin = 0.4;
+  bool operator==(const DynamicsConfig&) const = default;
+};
+
+struct EquilibrateConfig {
+  EquilibrationDynamics dynamics = EquilibrationDynamics::newtonian_elastic;
+  double max_time = 10000.0;
+  double check_interval = 100.0;
+  double min_msd_sigma2 = 5.0;
+  double fs_k_sigma = 7.0;
+  double fs_threshold = 0.1;
+  double q6_max = 0.05;
+  double q6_cutoff_sigma = 1.4;
+  bool operator==(const EquilibrateConfig&) const = default;
+};
+
+struct ProduceConfig {
+  double duration = 1000.0;
+  double min_lag = 0.001;
+  uint64_t frames_per_decade = 10;
+  uint64_t n_origins = 4;
+  double observable_interval = 10.0;
+  bool operator==(const ProduceConfig&) const = default;
+};
+
+struct RunConfig {
+  uint64_t seed = 1;
+  double progress_interval_s = 30.0;
+  double checkpoint_interval_s = 600.0;
+  bool operator==(const RunConfig&) const = default;
+};
+
+// The full effective configuration; default-constructed = every parameter at its default.
+struct Config {
+  SystemConfig system;
+  InitConfig init;
+  DynamicsConfig dynamics;
+  EquilibrateConfig equilibrate;
+  ProduceConfig produce;
+  RunConfig run;
+  bool operator==(const Config&) const = default;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Registry
+// ---------------------------------------------------------------------------------------------
+
+enum class ParameterType { real, integer, choice };
+
+struct ParameterInfo {
+  std::string name;  // "section.key"
+  std::string section, key;
+  ParameterType type;
+  std::string type_name;      // "real", "integer", "choice"
+  std::string default_value;  // as written by to_yaml
+  std::string unit;           // e.g. "time", "length", "dimensionless", "wall-clock seconds"
+  std::string symbol;         // e.g. "e_n", "mu"; may be empty
+  std::string range;  // allowed values on their own, e.g. "[0, 1]" or "fcc | random | compress"
+  std::string doc;    // meaning, one or more sentences
+  std::vector<std::string> choices;  // for type choice
+};
+
+// Every run parameter, in the stable order used by to_yaml (sections: system, init, dynamics,
+// equilibrate, produce, run).
+const std::vector<ParameterInfo>& parameters();
+const std::vector<std::string>& sections();
+// nullptr when there is no such parameter.
+const ParameterInfo* find_parameter(std::string_view name);
+
+// The value of a parameter as YAML text (reals in shortest round-trip form, .inf for infinity).
+std::string get_value(const Config& config, std::string_view name);
+// Typed parse of `text` into the parameter, with its single-key range check. Throws ConfigError
+// "<name>: <problem>" (with a did-you-mean suggestion for an unknown name).
+void set_value(Config& config, std::string_view name, std::string_view text);
+
+// ---------------------------------------------------------------------------------------------
+// Files, overrides, provenance
+// ---------------------------------------------------------------------------------------------
+
+// Reads the YAML file at `path` over `base` (keys missing from the file keep base's values).
+// Throws ConfigError naming the file (and line) for an unreadable file, a YAML syntax error, an
+// unknown section or key, a wrong type or an out-of-range value. Does not call validate().
+Config load_config(const std::string& path, const Config& base = Config{});
+// Same for YAML text; `source` names it in error messages.
+Config parse_config(std::string_view yaml_text, std::string_view source = "<config>",
+                    const Config& base = Config{});
+
+// Applies one --set override "section.key=value". Throws ConfigError
+// "--set 'section.key=value': <problem>".
+void apply_override(Config& config, std::string_view assignment);
+
+// The full effective config as YAML: every key of every section in the registry's order.
+// with_comments adds, above each key, a comment with its meaning and range and, after the value,
+// its unit. Both forms load back to the same Config (to_yaml -> parse_config is exact).
+std::string to_yaml(const Config& config, bool with_comments = false);
+
+// Cross-key validation (see top of file) plus the single-key ranges; throws ConfigError.
+void validate(const Config& config);
+
+// ---------------------------------------------------------------------------------------------
+// Builders (each calls validate(config))
+// ---------------------------------------------------------------------------------------------
+
+// The production collision rule, checked with edbd::validate(rule) and, for the pair of two
+// identical particles of the system, edbd::validate(rule, pair).
+CollisionRule collision_rule(const Config& config);
+
+// Options of the production run (produce): rule, kT, dt_t/dt_r (infinity in newtonian mode),
+// tc_time, neighbour skin, and the seed stage_seed(run.seed, "produce").
+SimulationOptions simulation_options(const Config& config);
+
+// Options of the equilibration run: newtonian-elastic = smooth elastic Newtonian dynamics with
+// kT and skin from the config; production = simulation_options() with the equilibrate seed.
+SimulationOptions equilibration_options(const Config& config);
+
+// Options of the compression start (init.method compress).
+CompressionOptions compression_options(const Config& config);
+
+// N identical particles with the configured radius, mass and inertia factor (at the origin).
+ParticleState make_particles(const Config& config);
+
+// A seed for one stage derived from the run seed (splitmix64 of the seed and a hash of the
+// stage name): init, equilibrate and produce draw independent numbers from one run.seed.
+uint64_t stage_seed(uint64_t seed, std::string_view stage);
+
+// Names used in config files.
+std::string to_string(InitMethod m);
+std::string to_string(DynamicsMode m);
+std::string to_string(RuleKind r);
+std::string to_string(EquilibrationDynamics d);
+
+// Formatting helpers shared with the rest of the CLI layer.
+std::string format_real(double x);  // shortest round-trip; ".inf", "-.inf", ".nan"
+// The closest candidate within a small edit distance, or "" if none is close.
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
+
+}  // namespace edbd::cli

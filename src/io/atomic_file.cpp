@@ -1,0 +1,81 @@
+#include "io/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+namespace edbd::io {
+
+namespace {
+
+std::filesystem::path directory_of(const std::filesystem::path& p) {
+  const std::filesystem::path dir = p.parent_path();
+  return dir.empty() ? std::filesystem::path(".") : dir;
+}
+
+std::filesystem::path sibling(const std::filesystem::path& p, const std::string& suffix) {
+  return directory_of(p) / (p.filename().string() + suffix);
+}
+
+}  // namespace
+
+void check_output_writable(const std::filesystem::path& final_path) {
+  const std::string name = final_path.string();
+  if (final_path.empty() || final_path.filename().empty())
+    throw IoError("'" + name + "': not a file name");
+  const std::filesystem::path dir = directory_of(final_path);
+  std::error_code ec;
+  if (!std::filesystem::exists(dir, ec))
+    throw IoError(name + ": cannot write: directory " + dir.string() + " does not exist");
+  if (!std::filesystem::is_directory(dir, ec))
+    throw IoError(name + ": cannot write: " + dir.string() + " is not a directory");
+  if (std::filesystem::is_directory(final_path, ec))
+    throw IoError(name + ": cannot write: a directory of that name exists");
+  const std::filesystem::path probe = sibling(final_path, ".probe-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int err = errno;
+    if (err != EEXIST)
+      throw IoError(name + ": cannot write in directory " + dir.string() + ": " + std::strerror(err));
+  } else {
+    ::close(fd);
+  }
+  std::filesystem::remove(probe, ec);
+}
+
+AtomicOutputFile::AtomicOutputFile(std::filesystem::path final_path) : final_(std::move(final_path)) {
+  check_output_writable(final_);
+  temporary_ = sibling(final_, ".tmp-" + std::to_string(::getpid()));
+  std::error_code ec;
+  std::filesystem::remove(temporary_, ec);  // a stale one from a dead process with our pid
+}
+
+AtomicOutputFile::~AtomicOutputFile() {
+  if (!committed_) {
+    std::error_code ec;
+    std::filesystem::remove(temporary_, ec);
+  }
+}
+
+void AtomicOutputFile::commit() {
+  if (committed_) throw IoError(final_.string() + ": already committed");
+  const int fd = ::open(temporary_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError(final_.string() + ": nothing was written (temporary " + temporary_.string() + " missing)");
+  const bool synced = ::fsync(fd) == 0;
+  const int sync_err = errno;
+  ::close(fd);
+  if (!synced) throw IoError(final_.string() + ": cannot sync to disk: " + std::strerror(sync_err));
+  if (::rename(temporary_.c_str(), final_.c_str()) != 0)
+    throw IoError(final_.string() + ": cannot rename the temporary into place: " + std::strerror(errno));
+  committed_ = true;
+  const int dfd = ::open(directory_of(final_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);  // make the rename durable; failure here cannot damage anything
+    ::close(dfd);
+  }
+}
+
+}  // namespace edbd::io

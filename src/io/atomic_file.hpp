@@ -1,0 +1,48 @@
+#pragma once
+// Atomic output: everything is written to "<final>.tmp-<pid>" in the same directory and renamed
+// over the final name only on commit (after fsync), so an existing output is never damaged by a
+// failed or killed run, and a reader never sees a half-written file under the final name.
+#include <filesystem>
+#include <utility>
+
+#include "io/hdf5.hpp"
+
+namespace edbd::io {
+
+// Throws IoError (one line) unless a file can be created next to `final_path`: the directory
+// exists, is a directory and is writable (checked by creating and removing a probe file), and
+// `final_path` is not itself a directory. Cheap; call it at program start before any work.
+void check_output_writable(const std::filesystem::path& final_path);
+
+class AtomicOutputFile {
+ public:
+  // Runs check_output_writable(final_path); creates nothing else.
+  explicit AtomicOutputFile(std::filesystem::path final_path);
+  AtomicOutputFile(const AtomicOutputFile&) = delete;
+  AtomicOutputFile& operator=(const AtomicOutputFile&) = delete;
+  // Removes the temporary unless committed.
+  ~AtomicOutputFile();
+
+  const std::filesystem::path& final_path() const { return final_; }
+  std::filesystem::path temporary() const { return temporary_; }
+  bool committed() const { return committed_; }
+  // fsync of the temporary, rename over the final name, fsync of the directory. The temporary
+  // must exist and be closed by the writer.
+  void commit();
+
+ private:
+  std::filesystem::path final_;
+  std::filesystem::path temporary_;
+  bool committed_ = false;
+};
+
+// Runs write(temporary_path) and commits; on any exception the temporary is removed and the
+// final file is left as it was.
+template <class Write>
+void write_atomically(const std::filesystem::path& final_path, Write&& write) {
+  AtomicOutputFile out(final_path);
+  std::forward<Write>(write)(out.temporary());
+  out.commit();
+}
+
+}  // namespace edbd::io

@@ -1,0 +1,68 @@
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "io/atomic_file.hpp"
+#include "pipeline/stages.hpp"
+
+namespace edbd::pipeline {
+
+namespace {
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+io::Provenance provenance(const cli::Invocation& invocation) {
+  io::Provenance p;
+  p.program = invocation.program;
+  p.config_yaml = invocation.config_yaml;
+  p.command_line = invocation.command_line;
+  p.seed = invocation.config.run.seed;
+  return p;
+}
+
+io::StateFile read_input_state(const cli::Invocation& invocation) {
+  io::StateFile state = io::read_state_file(invocation.input);
+  const auto& system = invocation.config.system;
+  const auto& p = state.particles;
+  if (p.size() != system.n_particles)
+    throw cli::ConfigError(invocation.input + " holds " + std::to_string(p.size()) +
+                           " particles, the config says system.n_particles = " +
+                           std::to_string(system.n_particles));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.radius[i] != system.radius || p.mass[i] != system.mass)
+      throw cli::ConfigError(invocation.input + ": particle " + std::to_string(i) +
+                             " has radius/mass other than system.radius/system.mass of the config");
+  return state;
+}
+
+Simulation start_engine(const io::StateFile& state, const SimulationOptions& options) {
+  if (state.engine) return Simulation::resume(*state.engine, options);
+  ParticleState particles = state.particles;
+  for (double& t : particles.local_time)
+    if (t != state.time) throw std::invalid_argument("state file: particles are not all at the file's time");
+  return Simulation(std::move(particles), Box(state.box_edge), options);
+}
+
+std::filesystem::path checkpoint_path(const std::filesystem::path& output) {
+  return std::filesystem::path(output.string() + ".checkpoint.h5");
+}
+
+Checkpointer::Checkpointer(std::filesystem::path path, double interval_wall_s)
+    : path_(std::move(path)), interval_(interval_wall_s), last_(wall_seconds()) {}
+
+bool Checkpointer::due() const { return wall_seconds() - last_ >= interval_; }
+
+void Checkpointer::write(const Simulation& sim, const io::Provenance& provenance,
+                         const std::map<std::string, double>& observables,
+                         const std::map<std::string, std::vector<double>>& arrays) {
+  const EngineState engine = sim.checkpoint();
+  io::write_state_file(path_, engine.particles, sim.box().edge, sim.time(), provenance, &engine,
+                       observables, arrays);
+  last_ = wall_seconds();
+}
+
+void Checkpointer::remove() const { std::filesystem::remove(path_); }
+
+}  // namespace edbd::pipeline

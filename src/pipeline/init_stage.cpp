@@ -1,0 +1,44 @@
+#include "core/compression.hpp"
+#include "core/initial_state.hpp"
+#include "core/random.hpp"
+#include "pipeline/stages.hpp"
+
+namespace edbd::pipeline {
+
+io::StateFile initial_state(const cli::Invocation& invocation) {
+  const cli::Config& config = invocation.config;
+  const uint64_t seed = cli::stage_seed(config.run.seed, "init");
+  const double phi = config.system.packing_fraction;
+  ParticleState particles = cli::make_particles(config);
+  Box box(1.0);
+  switch (config.init.method) {
+    case cli::InitMethod::fcc:
+      box = place_on_fcc_lattice(particles, phi, seed, config.init.fcc_displacement);
+      assign_maxwell_boltzmann(particles, config.system.kT, seed + 1);
+      break;
+    case cli::InitMethod::random:
+      box = place_randomly(particles, phi, seed, config.init.random_max_attempts);
+      assign_maxwell_boltzmann(particles, config.system.kT, seed + 1);
+      break;
+    case cli::InitMethod::compress: {
+      const double start = std::min(phi, config.init.compress_initial_packing_fraction);
+      box = place_randomly(particles, start, seed, config.init.random_max_attempts);
+      assign_maxwell_boltzmann(particles, config.system.kT, seed + 1);
+      if (phi > start) {
+        invocation.log() << invocation.program << ": compressing from phi = " << start << " to "
+                         << phi << "\n";
+        box = compress(particles, box, phi, cli::compression_options(config)).box;
+      }
+      break;
+    }
+  }
+  assign_random_orientations(particles, seed + 2);
+  io::StateFile state;
+  state.particles = std::move(particles);
+  state.box_edge = box.edge;
+  state.time = 0.0;
+  state.provenance = provenance(invocation);
+  return state;
+}
+
+}  // namespace edbd::pipeline

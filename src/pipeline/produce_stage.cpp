@@ -1,0 +1,121 @@
+#include <algorithm>
+#include <cmath>
+
+#include "io/atomic_file.hpp"
+#include "io/h5md.hpp"
+#include "pipeline/chunked_run.hpp"
+#include "pipeline/stages.hpp"
+
+namespace edbd::pipeline {
+
+std::vector<double> production_frame_times(const cli::ProduceConfig& produce, double start) {
+  const double end = start + produce.duration;
+  std::vector<double> times{end};
+  for (uint64_t k = 0; k < produce.n_origins; ++k) {
+    const double origin = start + produce.duration * static_cast<double>(k) / static_cast<double>(produce.n_origins);
+    times.push_back(origin);
+    for (uint64_t j = 0;; ++j) {
+      const double lag = produce.min_lag * std::pow(10.0, static_cast<double>(j) / produce.frames_per_decade);
+      if (origin + lag > end) break;
+      times.push_back(origin + lag);
+    }
+  }
+  for (uint64_t m = 1; start + m * produce.observable_interval < end; ++m)
+    times.push_back(start + m * produce.observable_interval);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+namespace {
+
+// Observables of one frame from the simulation at its current time.
+struct FrameData {
+  std::vector<Vec3> position, velocity;
+  std::vector<std::array<int32_t, 3>> image;
+  std::vector<Quat> orientation;
+  explicit FrameData(const Simulation& sim) {
+    const ParticleState s = sim.snapshot();
+    position = s.position, velocity = s.velocity, image = s.image, orientation = s.orientation;
+  }
+};
+
+}  // namespace
+
+int produce(const cli::Invocation& invocation) {
+  const cli::Config& config = invocation.config;
+  const std::filesystem::path output = invocation.output;
+  const std::filesystem::path partial = output.string() + ".partial";
+  io::check_output_writable(output);
+  Checkpointer checkpointer(checkpoint_path(output), config.run.checkpoint_interval_s);
+  if (invocation.resume && !std::filesystem::exists(checkpointer.path()))
+    throw cli::UsageError("--resume: no checkpoint " + checkpointer.path().string());
+  const io::StateFile start = invocation.resume ? io::read_state_file(checkpointer.path())
+                                                : read_input_state(invocation);
+  const SimulationOptions options = cli::simulation_options(config);
+  Simulation sim = start_engine(start, options);
+  const io::Provenance prov = provenance(invocation);
+  const bool brownian = std::isfinite(options.translational_redraw_interval);
+  const double t_start = invocation.resume ? start.observables.at("start_time") : sim.time();
+  const std::vector<double> times = production_frame_times(config.produce, t_start);
+  const double n = static_cast<double>(sim.size());
+
+  std::size_t frame = 0;
+  double virial_start = sim.counters().virial;
+  std::optional<io::H5mdWriter> writer;
+  if (invocation.resume) {
+    frame = static_cast<std::size_t>(start.observables.at("frames_written"));
+    virial_start = start.observables.at("virial_start");
+    writer.emplace(io::H5mdWriter::reopen(partial, frame));
+  } else {
+    io::H5mdSetup setup;
+    setup.species.assign(sim.size(), 0);
+    for (uint32_t i = 0; i < sim.size(); ++i) setup.radius.push_back(sim.radius(i)), setup.mass.push_back(sim.mass(i));
+    setup.provenance = prov;
+    setup.extra_observables = {"collision_virial", "collisions"};
+    writer.emplace(partial, setup);
+  }
+  cli::Progress progress = invocation.progress("produce", config.produce.duration);
+  progress.begin(sim.time() - t_start, sim.counters().collisions);
+  const auto save_checkpoint = [&] {
+    checkpointer.write(sim, prov,
+                       {{"start_time", t_start},
+                        {"frames_written", static_cast<double>(frame)},
+                        {"virial_start", virial_start}},
+                       {});
+  };
+  for (; frame < times.size(); ++frame) {
+    run_chunked(sim, times[frame], [&] {
+      progress.update(sim.time() - t_start, sim.counters().collisions);
+      if (checkpointer.due()) save_checkpoint();
+    });
+    const FrameData data(sim);
+    const double e_tr = sim.translational_kinetic_energy() / n;
+    const double elapsed = sim.time() - t_start;
+    // Collision virial (physics.md sec. 6): Z = 1 + W / (3 N kT t), kT of the bath or, in
+    // Newtonian mode, the kinetic temperature; cumulative since the start of production.
+    const double kT = brownian ? options.kT : 2.0 * e_tr / 3.0;
+    const double virial = sim.counters().virial - virial_start;
+    io::H5mdFrame f;
+    f.step = static_cast<int64_t>(frame);
+    f.time = sim.time();
+    f.box_edge = sim.box().edge;
+    f.position = data.position;
+    f.image = data.image;
+    f.velocity = data.velocity;
+    f.orientation = data.orientation;
+    f.translational_kinetic_energy = e_tr;
+    f.rotational_kinetic_energy = sim.rotational_kinetic_energy() / n;
+    f.compressibility_factor = elapsed > 0.0 ? 1.0 + virial / (3.0 * n * kT * elapsed) : std::nan("");
+    f.extra_observables = {{"collision_virial", virial},
+                           {"collisions", static_cast<double>(sim.counters().collisions)}};
+    writer->write_frame(f);
+  }
+  writer->close();
+  std::filesystem::rename(partial, output);
+  checkpointer.remove();
+  progress.finish(sim.time() - t_start, sim.counters().collisions);
+  return 0;
+}
+
+}  // namespace edbd::pipeline

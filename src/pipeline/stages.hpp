@@ -1,0 +1,63 @@
+#pragma once
+// The stages of the research pipeline over the engine, the I/O layer and the analysis library.
+// The programs in src/tools are thin mains around these functions (parse, call, write, report).
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cli/program.hpp"
+#include "core/simulation.hpp"
+#include "io/provenance.hpp"
+#include "io/state_file.hpp"
+
+namespace edbd::pipeline {
+
+// Provenance of an output file written by the invoked program.
+io::Provenance provenance(const cli::Invocation& invocation);
+
+// Stage 1: the initial configuration of the config (FCC, random insertion or compression),
+// Maxwell-Boltzmann velocities and random orientations, all from the init stage seed.
+io::StateFile initial_state(const cli::Invocation& invocation);
+
+// Reads a state file and checks that it matches the config's system (N, radii, masses): a
+// mismatch means the wrong input was given.
+io::StateFile read_input_state(const cli::Invocation& invocation);
+
+// A fresh engine at the input state (all particles at one time), or the checkpointed engine.
+Simulation start_engine(const io::StateFile& state, const SimulationOptions& options);
+
+// Writes checkpoints at a fixed wall-clock interval (atomic, so a kill never damages one).
+class Checkpointer {
+ public:
+  Checkpointer(std::filesystem::path path, double interval_wall_s);
+  const std::filesystem::path& path() const { return path_; }
+  bool due() const;
+  void write(const Simulation& sim, const io::Provenance& provenance,
+             const std::map<std::string, double>& observables,
+             const std::map<std::string, std::vector<double>>& arrays);
+  void remove() const;
+
+ private:
+  std::filesystem::path path_;
+  double interval_;
+  double last_;
+};
+
+// Path of the checkpoint belonging to an output path.
+std::filesystem::path checkpoint_path(const std::filesystem::path& output);
+
+// Stage 2: Newtonian (or production-dynamics) run until the equilibration criterion holds:
+// MSD above min_msd_sigma2 sigma^2, F_s(k sigma = fs_k_sigma) below fs_threshold, and the
+// global Q6 below q6_max (no crystal remnants). Returns the exit status (0 = equilibrated).
+int equilibrate(const cli::Invocation& invocation);
+
+// Stage 3: production run writing an H5MD trajectory on log-spaced frames from several time
+// origins, with energies and pressure. Returns the exit status.
+int produce(const cli::Invocation& invocation);
+
+// Frame times of the production run: for each origin k duration / n_origins, the origin and
+// log-spaced lags min_lag 10^(j / frames_per_decade) below the end; sorted, unique.
+std::vector<double> production_frame_times(const cli::ProduceConfig& produce, double start);
+
+}  // namespace edbd::pipeline

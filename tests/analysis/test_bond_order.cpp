@@ -1,0 +1,61 @@
+// Bond-orientational order: exact values for perfect lattices, and disorder for a random gas.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "analysis/bond_order.hpp"
+#include "analysis/displacements.hpp"
+
+using namespace edbd;
+
+namespace {
+std::vector<Vec3> fcc(int cells, double lattice) {
+  static const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  std::vector<Vec3> r;
+  for (int z = 0; z < cells; ++z)
+    for (int y = 0; y < cells; ++y)
+      for (int x = 0; x < cells; ++x)
+        for (const auto& b : basis) r.emplace_back(lattice * Vec3(x + b[0], y + b[1], z + b[2]));
+  return r;
+}
+}  // namespace
+
+TEST_CASE("analysis: Q6 of perfect FCC and simple cubic lattices", "[analysis]") {
+  // Exact Q6 of the 12-neighbour FCC shell: 0.574524 (Steinhardt et al. 1983, table I);
+  // 6-neighbour simple cubic: 0.353553 (= sqrt(1/8)).
+  const double lattice = 1.7;
+  const auto r = fcc(5, lattice);
+  const double nn = lattice / std::sqrt(2.0);
+  const auto q = analysis::bond_order_q6(r, Box(5 * lattice), 1.2 * nn);
+  CHECK(q.global_q6 == Approx(0.574524).epsilon(1e-5));
+  CHECK(q.mean_local_q6 == Approx(0.574524).epsilon(1e-5));
+  CHECK(q.solid_fraction == 1.0);
+  std::vector<Vec3> sc;
+  for (int z = 0; z < 6; ++z)
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 6; ++x) sc.emplace_back(0.9 * Vec3(x, y, z));
+  const auto qs = analysis::bond_order_q6(sc, Box(5.4), 1.1 * 0.9);
+  CHECK(qs.global_q6 == Approx(std::sqrt(1.0 / 8.0)).epsilon(1e-9));
+}
+
+TEST_CASE("analysis: Q6 of a random gas is small and finds no solid", "[analysis]") {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 20.0);
+  std::vector<Vec3> r(4000);
+  for (auto& x : r) x = Vec3(u(rng), u(rng), u(rng));
+  const auto q = analysis::bond_order_q6(r, Box(20.0), 1.6);
+  // Random bond directions: |Q6|^2 ~ 1/N_bonds; N_bonds ~ 4000 * 0.5 * (4/3 pi 1.6^3) * 0.5 = 34000
+  CHECK(q.global_q6 < 5.0 / std::sqrt(34000.0));
+  CHECK(q.solid_fraction < 0.01);
+}
+
+TEST_CASE("analysis: MSD and isotropic F_s of a known displacement", "[analysis]") {
+  const std::vector<Vec3> a{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+  const std::vector<Vec3> b{Vec3(0.3, 0.4, 0.0), Vec3(1, 1, 2)};
+  CHECK(analysis::mean_squared_displacement(a, b) == Approx((0.25 + 1.0) / 2));
+  const double k = 7.0;
+  CHECK(analysis::self_intermediate_scattering(a, b, k) ==
+        Approx((std::sin(k * 0.5) / (k * 0.5) + std::sin(k) / k) / 2));
+  CHECK(analysis::self_intermediate_scattering(a, a, k) == 1.0);
+  CHECK_THROWS(analysis::mean_squared_displacement(a, {}));
+}
