@@ -25,3 +25,16 @@ if(TARGET test_io)
                    $<TARGET_FILE:test_io> ${CMAKE_CURRENT_BINARY_DIR}/io_mdanalysis_sample.h5md)
   set_tests_properties("io: MDAnalysis reads the H5MD trajectory" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# Tool-level tests of the stage programs (run as child processes; see tests/tools/tool_runner.hpp).
+file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
+if(tools_tests AND TARGET edbd-init AND TARGET edbd-equilibrate AND TARGET edbd-produce)
+  add_executable(test_tools ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp ${tools_tests})
+  target_link_libraries(test_tools PRIVATE edbd_io edbd_cli Catch2::Catch2)
+  target_compile_definitions(test_tools PRIVATE
+    EDBD_INIT_PROGRAM="$<TARGET_FILE:edbd-init>"
+    EDBD_EQUILIBRATE_PROGRAM="$<TARGET_FILE:edbd-equilibrate>"
+    EDBD_PRODUCE_PROGRAM="$<TARGET_FILE:edbd-produce>")
+  add_dependencies(test_tools edbd-init edbd-equilibrate edbd-produce)
+  catch_discover_tests(test_tools TEST_PREFIX "tools: " PROPERTIES TIMEOUT 300)
+endif()

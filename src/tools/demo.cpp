@@ -6,6 +6,7 @@
 #include "core/initial_state.hpp"
 #include "core/simulation.hpp"
 #include "core/version.hpp"
+#include "theory/hard_sphere_theory.hpp"
 
 
 int main() try {
@@ -29,7 +30,8 @@ int main() try {
   const double z = 1.0 + c.virial / (3.0 * sim.size() * kT_run * (sim.time() - t0));
   std::printf("ran t = %.1f: %llu collisions in %.2f s (%.3g collisions/s)\n", sim.time() - t0,
               static_cast<unsigned long long>(c.collisions), wall, c.collisions / wall);
-  std::printf("pressure Z = %.4f, relative energy drift %.2e\n", z,
+  std::printf("pressure Z = %.4f (Carnahan-Starling %.4f), relative energy drift %.2e\n", z,
+              theory::cs_compressibility_factor(phi),
               sim.translational_kinetic_energy() / e0 - 1.0);
   return 0;
 } catch (const std::exception& e) {

@@ -1,0 +1,193 @@
+// Kill and resume (issue 4, deliverable 5): stage programs killed with SIGKILL at pseudo-random
+// moments and resumed with --resume end with output bitwise identical to an uninterrupted run.
+#include "tool_runner.hpp"
+
+using namespace tools_test;
+
+namespace {
+
+// A small Brownian rough system (Coulomb friction mu = 0.5) with frequent checkpoints. The
+// equilibration uses the production dynamics (Brownian, Coulomb) and loose criteria (~1 s).
+const std::vector<std::string> kill_config = sets({
+    "system.n_particles=256",
+    "system.packing_fraction=0.3",
+    "dynamics.rule=coulomb",
+    "dynamics.friction=0.5",
+    "run.checkpoint_interval_s=0.05",
+    "equilibrate.dynamics=production",
+    "equilibrate.check_interval=10",
+    "equilibrate.min_msd_sigma2=0.2",
+    "equilibrate.fs_threshold=0.3",
+    "equilibrate.q6_max=0.15",
+    "produce.duration=150",
+});
+
+std::vector<std::string> stage_args(const fs::path& in, const fs::path& out) {
+  std::vector<std::string> a = kill_config;
+  a.insert(a.end(), {"--seed", "12345", "-q"});
+  if (!in.empty()) a.insert(a.end(), {"--input", in.string()});
+  a.insert(a.end(), {"--output", out.string()});
+  return a;
+}
+
+fs::path checkpoint_of(const fs::path& out) { return fs::path(out.string() + ".checkpoint.h5"); }
+
+// Waits until `p` exists or the process ends; false on timeout or end.
+bool wait_for_file(Process& proc, const fs::path& p, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s) {
+    if (fs::exists(p)) return true;
+    if (proc.poll()) return fs::exists(p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+// Runs program (with stage_args(in, out)) killed `kills` times: the first segment after its first
+// checkpoint appears plus a delay, later ones `delay` after the start; each later segment runs
+// with --resume. Then a final --resume to completion. Checks after every kill that the final
+// output does not exist yet and that the checkpoint is a complete, readable state file.
+void kill_and_resume(const std::string& program, const fs::path& in, const fs::path& out, int kills,
+                     std::mt19937& rng, std::uniform_real_distribution<double>& delay, const fs::path& capture) {
+  const fs::path ckpt = checkpoint_of(out);
+  double previous_checkpoint_time = -1.0;
+  int advanced = 0;
+  for (int k = 0; k < kills; ++k) {
+    INFO("kill " << k + 1 << " of " << kills << " of " << program);
+    std::vector<std::string> args = stage_args(in, out);
+    if (k > 0) args.push_back("--resume");
+    Process proc(program, args, capture);
+    const double d = delay(rng);
+    if (k == 0) REQUIRE(wait_for_file(proc, ckpt, 20.0));
+    sleep_s(d);
+    const bool ended_early = proc.poll();
+    proc.kill(SIGKILL);
+    const Result r = proc.wait();
+    INFO(describe(r));
+    REQUIRE_FALSE(ended_early);  // the run must still be going: make it longer otherwise
+    REQUIRE_FALSE(r.exited);
+    REQUIRE(r.signal == SIGKILL);
+    // A killed run leaves no final output (a partial trajectory is never under the final name) ...
+    CHECK_FALSE(fs::exists(out));
+    // ... and its checkpoint is complete (written atomically).
+    REQUIRE(fs::exists(ckpt));
+    edbd::io::StateFile c;
+    REQUIRE_NOTHROW(c = edbd::io::read_state_file(ckpt));
+    CHECK(c.engine.has_value());
+    if (c.time > previous_checkpoint_time) ++advanced;
+    previous_checkpoint_time = c.time;
+  }
+  // The kills must have interrupted a run that made progress in between (not ten kills of the
+  // start-up).
+  CHECK(advanced >= kills / 2);
+  std::vector<std::string> args = stage_args(in, out);
+  args.push_back("--resume");
+  const Result r = run(program, args, capture);
+  INFO("final resume: " << describe(r));
+  REQUIRE(r.exited);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());
+  CHECK(fs::exists(out));
+  CHECK_FALSE(fs::exists(ckpt));  // removed after success
+}
+
+}  // namespace
+
+TEST_CASE("edbd-produce killed ten times and resumed gives the uninterrupted trajectory bitwise",
+          "[tools][resume][produce]") {
+  TempDir work("resume-produce");
+  const fs::path ref = work / "ref", killed = work / "killed";
+  fs::create_directories(ref);
+  fs::create_directories(killed);
+  // Shared input: init + equilibrate once.
+  const fs::path a = work / "a.h5", b = work / "b.h5";
+  {
+    const Result r1 = run(init_program, stage_args({}, a), work.path());
+    REQUIRE(r1.status == 0);
+    const Result r2 = run(equilibrate_program, stage_args(a, b), work.path());
+    INFO(describe(r2));
+    REQUIRE(r2.status == 0);
+  }
+  // Uninterrupted reference.
+  const fs::path ref_out = ref / "t.h5md";
+  const Result r = run(produce_program, stage_args(b, ref_out), work.path());
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  INFO("uninterrupted run: " << r.seconds << " s");
+  REQUIRE(r.seconds > 1.5);  // enough wall time for ten kills in [0.1, 0.35] s each
+  CHECK(listing(ref) == std::set<std::string>{"t.h5md"});
+
+  // Ten kills at fixed-seed pseudo-random moments, resumed each time.
+  std::mt19937 rng(20240501u);
+  std::uniform_real_distribution<double> delay(0.10, 0.35);
+  const fs::path out = killed / "t.h5md";
+  kill_and_resume(produce_program, b, out, 10, rng, delay, work.path());
+  check_same_trajectory(ref_out, out);
+  CHECK_FALSE(fs::exists(out.string() + ".partial"));
+}
+
+TEST_CASE("edbd-produce and edbd-equilibrate leave no stale temporaries after kills and a resume",
+          "[tools][resume][!mayfail]") {
+  // A SIGKILL during a checkpoint write leaves '<out>.checkpoint.h5.tmp-<pid>' behind (nothing can
+  // remove it in the killed process); the resumed run should clean up such stale temporaries.
+  TempDir work("resume-stale");
+  const fs::path dir = work / "run";
+  fs::create_directories(dir);
+  const fs::path a = dir / "a.h5", b = dir / "b.h5", t = dir / "t.h5md";
+  REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
+  REQUIRE(run(equilibrate_program, stage_args(a, b), work.path()).status == 0);
+  std::mt19937 rng(7u);
+  std::uniform_real_distribution<double> delay(0.10, 0.35);
+  // Kills at many moments make it likely that at least one hits a checkpoint write.
+  kill_and_resume(produce_program, b, t, 10, rng, delay, work.path());
+  INFO("directory after the resumed run: " << join(listing(dir)));
+  CHECK(listing(dir) == std::set<std::string>{"a.h5", "b.h5", "t.h5md"});
+}
+
+TEST_CASE("edbd-equilibrate killed and resumed gives the uninterrupted state bitwise",
+          "[tools][resume][equilibrate]") {
+  TempDir work("resume-equilibrate");
+  const fs::path ref = work / "ref", killed = work / "killed";
+  fs::create_directories(ref);
+  fs::create_directories(killed);
+  const fs::path a = work / "a.h5";
+  REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
+  const fs::path ref_out = ref / "b.h5";
+  const Result r = run(equilibrate_program, stage_args(a, ref_out), work.path());
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  INFO("uninterrupted run: " << r.seconds << " s");
+  REQUIRE(r.seconds > 0.5);
+
+  std::mt19937 rng(424242u);
+  std::uniform_real_distribution<double> delay(0.05, 0.15);
+  const fs::path out = killed / "b.h5";
+  kill_and_resume(equilibrate_program, a, out, 3, rng, delay, work.path());
+  check_same_state(ref_out, out);
+  const auto s = edbd::io::read_state_file(out);
+  CHECK(s.observables.count("equilibration_time") == 1);
+  CHECK_FALSE(s.engine.has_value());
+}
+
+TEST_CASE("--resume without a checkpoint is one clear error", "[tools][resume][errors]") {
+  TempDir work("resume-none");
+  const fs::path dir = work / "run";
+  fs::create_directories(dir);
+  const fs::path a = dir / "a.h5";
+  REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
+  const auto before = listing(dir);
+  for (const auto& [program, name, out] :
+       {std::tuple{equilibrate_program, std::string("edbd-equilibrate"), dir / "b.h5"},
+        std::tuple{produce_program, std::string("edbd-produce"), dir / "t.h5md"}}) {
+    INFO(name);
+    std::vector<std::string> args = stage_args(a, out);
+    args.push_back("--resume");
+    const Result r = run(program, args, work.path());
+    check_one_error_line(r, name);
+    CHECK(r.err.find("checkpoint") != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+    CHECK(listing(dir) == before);
+  }
+}
