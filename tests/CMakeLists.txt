@@ -7,6 +7,7 @@ foreach(layer core theory cli io analysis)
   if(layer_tests)
     add_executable(test_${layer} ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp ${layer_tests})
     target_link_libraries(test_${layer} PRIVATE edbd_core edbd_theory Catch2::Catch2)
+    target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/*.hpp
     catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: " PROPERTIES TIMEOUT 900)
   endif()
 endforeach()

@@ -453,7 +453,7 @@ std::vector<Param> build_registry() {
                          "collapse in newtonian runs with e_n < 1."));
   r.push_back(
       real_param("dynamics", &C::dynamics, "neighbour_skin", &DynamicsConfig::neighbour_skin,
-                 positive, "sigma", "",
+                 unit_half_open, "sigma", "",
                  "Minimum near-neighbour list skin in units of the largest contact distance "
                  "(performance only; results do not depend on it beyond rounding)."));
   // ---- equilibrate

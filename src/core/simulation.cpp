@@ -208,7 +208,9 @@ void Simulation::rotate_free(Quat& q, const Vec3& w, double dt) const {
   }
   const Quat dq(cos_x, sin_x_over_speed * w.x(), sin_x_over_speed * w.y(), sin_x_over_speed * w.z());
   q = dq * q;
-  q.normalize();
+  // Renormalise with one Newton step for 1/|q| (|q| stays 1 to rounding, so this is exact to
+  // O(eps^2) and needs no square root or division).
+  q.coeffs() *= 1.5 - 0.5 * q.squaredNorm();
 }
 
 void Simulation::advance_rotation(uint32_t i, Quat& q, Vec3& w, uint64_t& epoch, double from,
@@ -289,6 +291,9 @@ double Simulation::list_exit_time(uint32_t i) const {
   const Vec3& v = state_.velocity[i];
   const double a = v.squaredNorm();
   if (a == 0.0) return infinity;
+  // Cheap exit before the horizon: (|d| + |v| h)^2 <= 2 (d^2 + v^2 h^2) < (skin/2)^2.
+  const double h = horizon_ - now_;
+  if (2.0 * (d.squaredNorm() + a * h * h) < 0.25 * skin_ * skin_) return infinity;
   const double b = d.dot(v);
   const double c = std::min(0.0, d.squaredNorm() - 0.25 * skin_ * skin_);
   const double root = std::sqrt(b * b - a * c);

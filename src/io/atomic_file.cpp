@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <string>
 
@@ -44,6 +45,20 @@ void check_output_writable(const std::filesystem::path& final_path) {
     ::close(fd);
   }
   std::filesystem::remove(probe, ec);
+}
+
+void remove_stale_temporaries(const std::filesystem::path& final_path) {
+  const std::string prefix = final_path.filename().string() + ".tmp-";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(directory_of(final_path), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    if (pid == ::getpid() || (::kill(pid, 0) != 0 && errno == ESRCH))
+      std::filesystem::remove(entry.path(), ec);  // its writer is dead (killed mid-write)
+  }
 }
 
 AtomicOutputFile::AtomicOutputFile(std::filesystem::path final_path) : final_(std::move(final_path)) {

@@ -14,6 +14,9 @@ namespace edbd::io {
 // `final_path` is not itself a directory. Cheap; call it at program start before any work.
 void check_output_writable(const std::filesystem::path& final_path);
 
+// Removes "<final>.tmp-<pid>" files left by writers that died (killed mid-write).
+void remove_stale_temporaries(const std::filesystem::path& final_path);
+
 class AtomicOutputFile {
  public:
   // Runs check_output_writable(final_path); creates nothing else.

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/initial_state.hpp"
 #include "io/atomic_file.hpp"
 #include "pipeline/stages.hpp"
 
@@ -34,6 +35,27 @@ io::StateFile read_input_state(const cli::Invocation& invocation) {
     if (p.radius[i] != system.radius || p.mass[i] != system.mass)
       throw cli::ConfigError(invocation.input + ": particle " + std::to_string(i) +
                              " has radius/mass other than system.radius/system.mass of the config");
+  const double phi = sphere_volume(p) / Box(state.box_edge).volume();
+  if (std::abs(phi / system.packing_fraction - 1.0) > 1e-9)
+    throw cli::ConfigError(invocation.input + " is at packing fraction " + cli::format_real(phi) +
+                           ", the config says system.packing_fraction = " +
+                           cli::format_real(system.packing_fraction));
+  return state;
+}
+
+io::StateFile read_checkpoint(const cli::Invocation& invocation, const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw cli::UsageError("--resume: no checkpoint " + path.string());
+  io::StateFile state = io::read_state_file(path);
+  if (!state.engine) throw cli::UsageError("--resume: " + path.string() + " is not a checkpoint");
+  if (state.provenance.program != invocation.program)
+    throw cli::UsageError("--resume: " + path.string() + " was written by " + state.provenance.program);
+  // Wall-clock settings (progress and checkpoint intervals) may change between attempts.
+  cli::Config recorded = cli::parse_config(state.provenance.config_yaml, path.string());
+  recorded.run.progress_interval_s = invocation.config.run.progress_interval_s;
+  recorded.run.checkpoint_interval_s = invocation.config.run.checkpoint_interval_s;
+  if (!(recorded == invocation.config))
+    throw cli::UsageError("--resume: " + path.string() +
+                          " was written with another config or seed; resume with the same ones");
   return state;
 }
 
@@ -50,7 +72,9 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& output) {
 }
 
 Checkpointer::Checkpointer(std::filesystem::path path, double interval_wall_s)
-    : path_(std::move(path)), interval_(interval_wall_s), last_(wall_seconds()) {}
+    : path_(std::move(path)), interval_(interval_wall_s), last_(wall_seconds()) {
+  io::remove_stale_temporaries(path_);
+}
 
 bool Checkpointer::due() const { return wall_seconds() - last_ >= interval_; }
 
@@ -63,6 +87,9 @@ void Checkpointer::write(const Simulation& sim, const io::Provenance& provenance
   last_ = wall_seconds();
 }
 
-void Checkpointer::remove() const { std::filesystem::remove(path_); }
+void Checkpointer::remove() const {
+  std::filesystem::remove(path_);
+  io::remove_stale_temporaries(path_);
+}
 
 }  // namespace edbd::pipeline

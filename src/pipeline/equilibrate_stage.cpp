@@ -54,9 +54,7 @@ int equilibrate(const cli::Invocation& invocation) {
   const auto& criterion = config.equilibrate;
   io::check_output_writable(invocation.output);
   Checkpointer checkpointer(checkpoint_path(invocation.output), config.run.checkpoint_interval_s);
-  if (invocation.resume && !std::filesystem::exists(checkpointer.path()))
-    throw cli::UsageError("--resume: no checkpoint " + checkpointer.path().string());
-  const io::StateFile start = invocation.resume ? io::read_state_file(checkpointer.path())
+  const io::StateFile start = invocation.resume ? read_checkpoint(invocation, checkpointer.path())
                                                 : read_input_state(invocation);
   Simulation sim = start_engine(start, cli::equilibration_options(config));
   const io::Provenance prov = provenance(invocation);

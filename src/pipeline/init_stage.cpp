@@ -10,6 +10,13 @@ io::StateFile initial_state(const cli::Invocation& invocation) {
   const uint64_t seed = cli::stage_seed(config.run.seed, "init");
   const double phi = config.system.packing_fraction;
   ParticleState particles = cli::make_particles(config);
+  // The engine needs a box of at least ~4 contact distances (its neighbour search): say so
+  // before writing a state that no later stage could run.
+  const double edge = box_for_packing_fraction(sphere_volume(particles), phi).edge;
+  if (edge < 4.1 * 2.0 * config.system.radius)
+    throw cli::ConfigError("box edge L = " + cli::format_real(edge) +
+                           " is below 4.1 contact distances: use more particles or a lower "
+                           "system.packing_fraction");
   Box box(1.0);
   switch (config.init.method) {
     case cli::InitMethod::fcc:

@@ -48,9 +48,13 @@ int produce(const cli::Invocation& invocation) {
   const std::filesystem::path partial = output.string() + ".partial";
   io::check_output_writable(output);
   Checkpointer checkpointer(checkpoint_path(output), config.run.checkpoint_interval_s);
-  if (invocation.resume && !std::filesystem::exists(checkpointer.path()))
-    throw cli::UsageError("--resume: no checkpoint " + checkpointer.path().string());
-  const io::StateFile start = invocation.resume ? io::read_state_file(checkpointer.path())
+  if (invocation.resume && std::filesystem::exists(output) && !std::filesystem::exists(partial)) {
+    // Killed between the final rename and the removal of the checkpoint: the run is complete.
+    checkpointer.remove();
+    invocation.log() << invocation.program << ": " << output.string() << " is already complete\n";
+    return 0;
+  }
+  const io::StateFile start = invocation.resume ? read_checkpoint(invocation, checkpointer.path())
                                                 : read_input_state(invocation);
   const SimulationOptions options = cli::simulation_options(config);
   Simulation sim = start_engine(start, options);

@@ -24,6 +24,9 @@ io::StateFile initial_state(const cli::Invocation& invocation);
 // mismatch means the wrong input was given.
 io::StateFile read_input_state(const cli::Invocation& invocation);
 
+// The checkpoint of an interrupted run of the same program, config and seed (--resume).
+io::StateFile read_checkpoint(const cli::Invocation& invocation, const std::filesystem::path& path);
+
 // A fresh engine at the input state (all particles at one time), or the checkpointed engine.
 Simulation start_engine(const io::StateFile& state, const SimulationOptions& options);
 

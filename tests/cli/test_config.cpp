@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cli/config.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace edbd::cli;
 using Catch::Matchers::Contains;
@@ -19,19 +20,9 @@ using Catch::Matchers::StartsWith;
 namespace {
 
 // A temporary file removed at scope exit.
-struct TempFile {
-  std::filesystem::path path;
-  explicit TempFile(const std::string& text, const std::string& name = "config.yaml") {
-    static int counter = 0;
-    path = std::filesystem::temp_directory_path() / ("edbd_test_cli_" + std::to_string(::getpid()) +
-                                                     "_" + std::to_string(counter++) + "_" + name);
-    std::ofstream(path) << text;
-  }
-  ~TempFile() {
-    std::error_code ec;
-    std::filesystem::remove(path, ec);
-  }
-  std::string str() const { return path.string(); }
+struct TempFile : edbd::test_support::TempFile {
+  explicit TempFile(const std::string& text, const std::string& name = "config.yaml")
+      : edbd::test_support::TempFile("edbd_test_cli_", "_" + name, text) {}
 };
 
 // The message of the ConfigError thrown by f (fails the test if none is thrown).

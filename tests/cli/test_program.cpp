@@ -11,6 +11,7 @@
 
 #include "cli/program.hpp"
 #include "core/version.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace edbd::cli;
 using Catch::Matchers::Contains;
@@ -62,20 +63,9 @@ void check_one_error_line(const Run& r) {
   CHECK(r.err.find('\r') == std::string::npos);
 }
 
-struct TempFile {
-  std::filesystem::path path;
-  explicit TempFile(const std::string& text) {
-    static int counter = 0;
-    path = std::filesystem::temp_directory_path() /
-           ("edbd_test_cli_prog_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
-            ".yaml");
-    std::ofstream(path) << text;
-  }
-  ~TempFile() {
-    std::error_code ec;
-    std::filesystem::remove(path, ec);
-  }
-  std::string str() const { return path.string(); }
+// A temporary .yaml file removed at scope exit.
+struct TempFile : edbd::test_support::TempFile {
+  explicit TempFile(const std::string& text) : edbd::test_support::TempFile("edbd_test_cli_prog_", ".yaml", text) {}
 };
 
 }  // namespace

@@ -31,76 +31,15 @@
 #include "core/simulation.hpp"
 #include "theory/free_brownian.hpp"
 #include "theory/hard_sphere_theory.hpp"
+#include "support/stats.hpp"
+#include "support/systems.hpp"
 
 using namespace edbd;
+using namespace edbd::test_support;
 
 namespace {
 
 constexpr double kT = 0.65;
-
-struct Species {
-  double radius, mass, k;
-  double inertia() const { return k * mass * radius * radius; }
-};
-// Tiny spheres of the free gas (species 0 at even, 1 at odd indices).
-constexpr Species free_species[2] = {{8e-4, 1.7, 0.3}, {5e-4, 0.9, 0.5}};
-constexpr double free_box_edge = 10.0;  // N = 1000: n = 1, phi ~ 1.4e-9
-
-ParticleState two_species(std::size_t n, const Species (&sp)[2]) {
-  ParticleState s = ParticleState::uniform(n, sp[0].radius, sp[0].mass, sp[0].k);
-  for (std::size_t i = 1; i < n; i += 2) {
-    s.radius[i] = sp[1].radius;
-    s.mass[i] = sp[1].mass;
-    s.inertia[i] = sp[1].inertia();
-  }
-  return s;
-}
-
-// Free gas: uniform random positions in the box (place_randomly's insertion grid would have
-// ~1e11 cells at this dilution; overlaps are checked by the Simulation constructor),
-// Maxwell-Boltzmann velocities and spins, random orientations.
-Simulation free_gas(std::size_t n, uint64_t seed, const SimulationOptions& options) {
-  ParticleState s = two_species(n, free_species);
-  for (std::size_t i = 0; i < n; ++i) {
-    RandomStream rng(seed, make_stream_id(RandomPurpose::general, 0), i);
-    for (int k = 0; k < 3; ++k) s.position[i][k] = free_box_edge * rng.uniform_closed_open();
-  }
-  assign_maxwell_boltzmann(s, kT, seed + 1);
-  assign_random_orientations(s, seed + 2);
-  return Simulation(std::move(s), Box(free_box_edge), options);
-}
-
-// Upper estimate of the number of collisions of the free gas in a time span: N/2 particles'
-// worth of the dilute ballistic rate n pi sigma^2 <v_rel>, with the largest sigma and the
-// smallest reduced mass (in the Brownian mode the flight between redraws, |v| dt ~ 6 sigma,
-// is longer than sigma, so the ballistic rate is the relevant one).
-double expected_free_collisions(std::size_t n, double span) {
-  const double sigma = 2.0 * free_species[0].radius;
-  const double mu_min = 0.5 * free_species[1].mass;
-  const double density = static_cast<double>(n) / std::pow(free_box_edge, 3);
-  const double rate = density * theory::kPi * sigma * sigma * std::sqrt(8.0 * kT / (theory::kPi * mu_min));
-  return 0.5 * static_cast<double>(n) * rate * span;
-}
-
-struct MeanSe {
-  double mean = 0, se = 0;
-  std::size_t n = 0;
-};
-MeanSe mean_se(const std::vector<double>& x) {
-  MeanSe r;
-  r.n = x.size();
-  for (double v : x) r.mean += v;
-  r.mean /= static_cast<double>(r.n);
-  double var = 0.0;
-  for (double v : x) var += (v - r.mean) * (v - r.mean);
-  var /= static_cast<double>(r.n - 1);
-  r.se = std::sqrt(var / static_cast<double>(r.n));
-  return r;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 double p2(double x) { return 0.5 * (3.0 * x * x - 1.0); }
 
@@ -119,20 +58,20 @@ TEST_CASE("brownian: free particle MSD and F_s from a redraw match the exact cus
   options.kT = kT;
   options.translational_redraw_interval = dt;
   options.seed = 11;
-  Simulation sim = free_gas(n, 10, options);
+  Simulation sim = free_gas(n, kT, 10, options);
   // Lags in units of dt: inside the first interval (cusp), on a redraw, between redraws, long.
   const std::vector<double> lags = {0.3, 1.0, 1.5, 10.0, 100.0};
   // Independent time windows: origin at redraw K_w = 1 + 101 w, window [K_w, K_w + 100] dt.
   // Windows share no velocity draw, so their displacements are independent.
   const int windows = 8;
   const int window_length = 101;
-  REQUIRE(expected_free_collisions(n, windows * window_length * dt) < 0.1);
+  REQUIRE(expected_free_collisions(n, kT, windows * window_length * dt) < 0.1);
   // Per species and lag: squared displacements and F_s values of all particles and windows.
   // F_s at the wavenumber k_s with k_s^2 MSD(10 dt)/6 = 1 (F_s ~ 1/e there), isotropic estimator
   // (cos k dx + cos k dy + cos k dz)/3 (its mean is exactly exp(-k^2 MSD/6) for Gaussian dr).
   double k_s[2];
   for (int s = 0; s < 2; ++s)
-    k_s[s] = std::sqrt(6.0 / theory::free_msd_from_redraw(10 * dt, kT, free_species[s].mass, dt));
+    k_s[s] = std::sqrt(6.0 / theory::free_msd_from_redraw(10 * dt, kT, free_gas_species[s].mass, dt));
   std::vector<std::vector<double>> sq[2], fs[2];
   for (int s = 0; s < 2; ++s) sq[s].resize(lags.size()), fs[s].resize(lags.size());
   std::vector<Vec3> origin(n);
@@ -156,7 +95,7 @@ TEST_CASE("brownian: free particle MSD and F_s from a redraw match the exact cus
   INFO("collisions " << sim.counters().collisions);
   REQUIRE(sim.counters().collisions == 0);  // the oracle is exact
   for (int s = 0; s < 2; ++s) {
-    const double m = free_species[s].mass;
+    const double m = free_gas_species[s].mass;
     const double d_t = theory::edbd_translational_diffusion(kT, m, dt);
     for (std::size_t l = 0; l < lags.size(); ++l) {
       const double t = lags[l] * dt;
@@ -196,7 +135,7 @@ TEST_CASE("brownian: free rotor orientational correlation from a redraw matches 
           "[brownian]") {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = 1000;
-  const Species& a = free_species[0];
+  const Species& a = free_gas_species[0];
   // dt_r with x_r = kT dt_r^2 / I = 0.15 for species 0 (0.435 for species 1), so that P_2 is
   // still resolved after a few intervals; dt_t from Stokes-Einstein-Debye for species 0,
   // dt_t / dt_r = 4/(3 k) (physics.md sec. 4; 10/3 for solid spheres), incommensurate with dt_r.
@@ -207,11 +146,11 @@ TEST_CASE("brownian: free rotor orientational correlation from a redraw matches 
   options.translational_redraw_interval = dt_t;
   options.rotational_redraw_interval = dt_r;
   options.seed = 21;
-  Simulation sim = free_gas(n, 20, options);
+  Simulation sim = free_gas(n, kT, 20, options);
   const std::vector<double> lags = {0.4, 1.0, 2.5, 10.0, 40.0};  // in dt_r
   const int windows = 20;
   const int window_length = 41;  // windows [K_w, K_w + 40] dt_r share no spin draw
-  REQUIRE(expected_free_collisions(n, windows * window_length * dt_r) < 0.1);
+  REQUIRE(expected_free_collisions(n, kT, windows * window_length * dt_r) < 0.1);
   std::vector<std::vector<double>> c1[2], c2[2];
   std::vector<double> e_rot[2];
   for (int s = 0; s < 2; ++s) c1[s].resize(lags.size()), c2[s].resize(lags.size());
@@ -238,7 +177,7 @@ TEST_CASE("brownian: free rotor orientational correlation from a redraw matches 
   INFO("collisions " << sim.counters().collisions);
   REQUIRE(sim.counters().collisions == 0);
   for (int s = 0; s < 2; ++s) {
-    const double inertia = free_species[s].inertia();
+    const double inertia = free_gas_species[s].inertia();
     for (std::size_t l = 0; l < lags.size(); ++l) {
       const double t = lags[l] * dt_r;
       const double th1 = theory::brownian_rotor_orientational_correlation(1, t, kT, inertia, dt_r);
@@ -279,13 +218,10 @@ TEST_CASE("brownian: free rotor orientational correlation from a redraw matches 
 
 TEST_CASE("brownian: rough Coulomb spheres in both baths have E_tr = E_rot = 3/2 kT", "[brownian]") {
   const auto start = std::chrono::steady_clock::now();
-  constexpr Species dense_species[2] = {{0.8, 1.7, 0.3}, {0.6, 1.1, 0.45}};
-  ParticleState s = two_species(500, dense_species);
+  ParticleState s = rough_mixture(500);
   const double phi = 0.35;
-  const Box box = place_on_fcc_lattice(s, phi, 801);
-  assign_maxwell_boltzmann(s, kT, 802);
-  assign_random_orientations(s, 803);
-  const double t0 = dense_species[0].radius * std::sqrt(dense_species[0].mass / kT);
+  const Box box = fcc_start(s, phi, kT, 801);
+  const double t0 = rough_mixture_species[0].radius * std::sqrt(rough_mixture_species[0].mass / kT);
   // Melt the lattice with a Newtonian smooth elastic run (100 collisions per particle; the
   // Brownian dynamics at small dt_t would take ~1e5 intervals), then continue from that state.
   {
@@ -293,7 +229,7 @@ TEST_CASE("brownian: rough Coulomb spheres in both baths have E_tr = E_rot = 3/2
     melt.kT = kT;
     Simulation eq(std::move(s), box, melt);
     eq.run_collisions(100 * 250);
-    s = two_species(500, dense_species);
+    s = rough_mixture(500);
     for (uint32_t i = 0; i < eq.size(); ++i) {
       s.position[i] = eq.position(i);
       s.velocity[i] = eq.velocity(i);

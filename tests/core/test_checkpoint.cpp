@@ -3,44 +3,26 @@
 
 #include "core/initial_state.hpp"
 #include "core/simulation.hpp"
+#include "support/compare.hpp"
+#include "support/systems.hpp"
 
 using namespace edbd;
+using namespace edbd::test_support;
 
 namespace {
 
 Simulation make_system(const SimulationOptions& options) {
   ParticleState s = ParticleState::uniform(256, 0.8, 1.7, 0.3);
   for (uint32_t i = 0; i < s.size(); i += 2) s.radius[i] = 0.6, s.mass[i] = 1.1, s.inertia[i] = 0.35 * 1.1 * 0.36;
-  const Box box = place_on_fcc_lattice(s, 0.4, 11);
-  assign_maxwell_boltzmann(s, 0.65, 12);
-  assign_random_orientations(s, 13);
+  const Box box = fcc_start(s, 0.4, 0.65, 11);
   return Simulation(std::move(s), box, options);
-}
-
-void require_identical(const Simulation& a, const Simulation& b) {
-  REQUIRE(a.time() == b.time());
-  REQUIRE(a.counters().collisions == b.counters().collisions);
-  REQUIRE(a.counters().virial == b.counters().virial);
-  for (uint32_t i = 0; i < a.size(); ++i) {
-    REQUIRE(a.unwrapped_position(i) == b.unwrapped_position(i));
-    REQUIRE(a.velocity(i) == b.velocity(i));
-    REQUIRE(a.spin(i) == b.spin(i));
-    REQUIRE(a.orientation(i).coeffs() == b.orientation(i).coeffs());
-  }
 }
 
 }  // namespace
 
 TEST_CASE("checkpoint: resumed runs are bitwise identical to uninterrupted ones", "[checkpoint]") {
-  SimulationOptions newtonian_rough;
-  newtonian_rough.rule = coulomb_rule(0.3, 0.9);
-  newtonian_rough.tc_time = 1e-3;
-  SimulationOptions brownian_rough;
-  brownian_rough.rule = coulomb_rule(0.5, 1.0);
-  brownian_rough.kT = 0.65;
-  brownian_rough.translational_redraw_interval = 0.01;
-  brownian_rough.rotational_redraw_interval = 0.003;
-  brownian_rough.seed = 99;
+  const SimulationOptions newtonian_rough = newtonian_rough_options();
+  const SimulationOptions brownian_rough = brownian_rough_options();
   const SimulationOptions newtonian_smooth{};
   for (const auto& options : {newtonian_smooth, newtonian_rough, brownian_rough}) {
     Simulation straight = make_system(options);

@@ -15,8 +15,10 @@
 #include "core/initial_state.hpp"
 #include "core/particles.hpp"
 #include "core/simulation.hpp"
+#include "support/systems.hpp"
 
 using namespace edbd;
+using namespace edbd::test_support;
 
 namespace {
 
@@ -24,22 +26,8 @@ constexpr double kT = 0.6;
 
 ParticleState monodisperse(std::size_t n) { return ParticleState::uniform(n, 0.7, 2.3, 0.4); }
 
-// Equimolar binary mixture, species alternating by index: (a, m) = (0.5, 1) and (0.7, 3),
-// I = 0.4 m a^2.
-ParticleState binary_mixture(std::size_t n) {
-  ParticleState s = ParticleState::uniform(n, 0.7, 3.0, 0.4);
-  for (std::size_t i = 0; i < n; i += 2) {
-    s.radius[i] = 0.5;
-    s.mass[i] = 1.0;
-    s.inertia[i] = 0.4 * 1.0 * 0.5 * 0.5;
-  }
-  return s;
-}
-
 void check_conservation(ParticleState s, double phi, uint64_t seed) {
-  const Box box = place_on_fcc_lattice(s, phi, seed);
-  assign_maxwell_boltzmann(s, kT, seed + 1);
-  assign_random_orientations(s, seed + 2);
+  const Box box = fcc_start(s, phi, kT, seed);
   double momentum_scale = 0.0;  // sum_i m_i |v_i|, the scale of momentum rounding
   for (std::size_t i = 0; i < s.size(); ++i) momentum_scale += s.mass[i] * s.velocity[i].norm();
   SimulationOptions options;
@@ -100,7 +88,7 @@ TEST_CASE("engine: smooth elastic run conserves momentum and energy, no overlaps
 
 TEST_CASE("engine: smooth elastic run conserves momentum and energy, no overlaps (binary mixture)",
           "[engine][slow]") {
-  check_conservation(binary_mixture(500), 0.3, 202);
+  check_conservation(smooth_mixture(500), 0.3, 202);
 }
 
 // Smooth collisions (dp parallel to n) must leave every spin bitwise unchanged (physics.md
@@ -108,7 +96,7 @@ TEST_CASE("engine: smooth elastic run conserves momentum and energy, no overlaps
 // Simulation::orientation() rotates the start orientation with the current spin. Storing
 // apply_impulse's w' = w - (a/I) n x dp would kick spins by rounding (n x dp = O(eps |dp|)).
 TEST_CASE("engine: smooth collisions leave spins bitwise unchanged", "[engine]") {
-  ParticleState s = binary_mixture(256);
+  ParticleState s = smooth_mixture(256);
   const Box box = place_on_fcc_lattice(s, 0.3, 303);
   assign_maxwell_boltzmann(s, kT, 304);
   const std::vector<Vec3> spins0 = s.spin;

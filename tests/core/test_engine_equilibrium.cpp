@@ -19,9 +19,12 @@
 #include "core/initial_state.hpp"
 #include "core/particles.hpp"
 #include "core/simulation.hpp"
+#include "support/stats.hpp"
+#include "support/systems.hpp"
 #include "theory/hard_sphere_theory.hpp"
 
 using namespace edbd;
+using namespace edbd::test_support;
 
 namespace {
 
@@ -30,37 +33,6 @@ constexpr double radius = 0.7;
 constexpr double mass = 2.3;
 
 ParticleState monodisperse(std::size_t n) { return ParticleState::uniform(n, radius, mass, 0.4); }
-
-// Equimolar binary mixture, species alternating by index: (a, m) = (0.5, 1) and (0.7, 3),
-// I = 0.4 m a^2.
-ParticleState binary_mixture(std::size_t n) {
-  ParticleState s = ParticleState::uniform(n, 0.7, 3.0, 0.4);
-  for (std::size_t i = 0; i < n; i += 2) {
-    s.radius[i] = 0.5;
-    s.mass[i] = 1.0;
-    s.inertia[i] = 0.4 * 1.0 * 0.5 * 0.5;
-  }
-  return s;
-}
-
-struct MeanSe {
-  double mean, se;
-};
-
-// Mean and standard error of x[first, last) after merging `merge` consecutive entries into one
-// block (blocks of equal weight).
-MeanSe block_mean_se(const std::vector<double>& x, std::size_t first, std::size_t last,
-                     std::size_t merge) {
-  std::vector<double> b;
-  for (std::size_t k = first; k + merge <= last; k += merge)
-    b.push_back(std::accumulate(x.begin() + k, x.begin() + k + merge, 0.0) / merge);
-  const double n = static_cast<double>(b.size());
-  const double mean = std::accumulate(b.begin(), b.end(), 0.0) / n;
-  double var = 0.0;
-  for (double v : b) var += (v - mean) * (v - mean);
-  var /= n - 1.0;
-  return {mean, std::sqrt(var / n)};
-}
 
 // ---------------------------------------------------------------- pressure
 
@@ -189,7 +161,7 @@ TEST_CASE("engine: pressure matches Carnahan-Starling at phi = 0.45", "[engine][
 
 TEST_CASE("engine: binary-mixture pressure matches BMCSL at phi = 0.3", "[engine][slow]") {
   const double phi = 0.3;
-  ParticleState s = binary_mixture(1372);
+  ParticleState s = smooth_mixture(1372);
   std::vector<double> diameters;
   for (double a : s.radius) diameters.push_back(2.0 * a);
   const double volume = sphere_volume(s) / phi;  // the box place_on_fcc_lattice builds
@@ -321,5 +293,5 @@ TEST_CASE("engine: Brownian run never overlaps and keeps equipartition (monodisp
 
 TEST_CASE("engine: Brownian run never overlaps and keeps equipartition (binary mixture)",
           "[engine][brownian]") {
-  check_brownian(binary_mixture(256), 0.3, 8008, 1500);
+  check_brownian(smooth_mixture(256), 0.3, 8008, 1500);
 }

@@ -19,23 +19,18 @@
 #include "core/initial_state.hpp"
 #include "core/particles.hpp"
 #include "core/simulation.hpp"
+#include "support/systems.hpp"
 
 using namespace edbd;
+using namespace edbd::test_support;
 
 namespace {
 
 constexpr double kT = 0.65;
 
 Simulation make_run(uint64_t redraw_seed) {
-  ParticleState s = ParticleState::uniform(256, 0.8, 1.7, 0.3);
-  for (std::size_t i = 1; i < s.size(); i += 2) {
-    s.radius[i] = 0.6;
-    s.mass[i] = 1.1;
-    s.inertia[i] = 0.45 * 1.1 * 0.6 * 0.6;
-  }
-  const Box box = place_on_fcc_lattice(s, 0.3, 901);
-  assign_maxwell_boltzmann(s, kT, 902);
-  assign_random_orientations(s, 903);
+  ParticleState s = rough_mixture(256);
+  const Box box = fcc_start(s, 0.3, kT, 901);
   SimulationOptions options;
   options.kT = kT;
   options.rule = coulomb_rule(0.5, 1.0);

@@ -26,58 +26,15 @@
 #include "core/simulation.hpp"
 #include "theory/free_brownian.hpp"
 #include "theory/hard_sphere_theory.hpp"
+#include "support/stats.hpp"
+#include "support/systems.hpp"
 
 using namespace edbd;
+using namespace edbd::test_support;
 
 namespace {
 
 constexpr double kT = 0.65;
-
-struct Species {
-  double radius, mass, k;
-  double inertia() const { return k * mass * radius * radius; }
-};
-constexpr Species species[2] = {{8e-4, 1.7, 0.3}, {5e-4, 0.9, 0.5}};
-constexpr double box_edge = 10.0;
-
-Simulation free_gas(std::size_t n, uint64_t seed, const SimulationOptions& options) {
-  ParticleState s = ParticleState::uniform(n, species[0].radius, species[0].mass, species[0].k);
-  for (std::size_t i = 1; i < n; i += 2) {
-    s.radius[i] = species[1].radius;
-    s.mass[i] = species[1].mass;
-    s.inertia[i] = species[1].inertia();
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    RandomStream rng(seed, make_stream_id(RandomPurpose::general, 0), i);
-    for (int k = 0; k < 3; ++k) s.position[i][k] = box_edge * rng.uniform_closed_open();
-  }
-  assign_maxwell_boltzmann(s, kT, seed + 1);
-  assign_random_orientations(s, seed + 2);
-  return Simulation(std::move(s), Box(box_edge), options);
-}
-
-// Upper estimate of the collisions of the gas in a time span (dilute ballistic rate
-// n pi sigma^2 <v_rel> with the largest sigma and smallest reduced mass, N/2 particles).
-double expected_collisions(std::size_t n, double span) {
-  const double sigma = 2.0 * species[0].radius;
-  const double mu_min = 0.5 * species[1].mass;
-  const double density = static_cast<double>(n) / std::pow(box_edge, 3);
-  const double rate = density * theory::kPi * sigma * sigma * std::sqrt(8.0 * kT / (theory::kPi * mu_min));
-  return 0.5 * static_cast<double>(n) * rate * span;
-}
-
-struct MeanSe {
-  double mean = 0, se = 0;
-};
-MeanSe mean_se(const std::vector<double>& x) {
-  MeanSe r;
-  for (double v : x) r.mean += v;
-  r.mean /= static_cast<double>(x.size());
-  double var = 0.0;
-  for (double v : x) var += (v - r.mean) * (v - r.mean);
-  r.se = std::sqrt(var / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()));
-  return r;
-}
 
 double p2(double x) { return 0.5 * (3.0 * x * x - 1.0); }
 
@@ -94,10 +51,10 @@ Quat free_rotation(const Quat& q0, const Vec3& w, double t) {
 void check_newtonian_rotor(const SimulationOptions& options, uint64_t seed, const char* label) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = 8000;
-  Simulation sim = free_gas(n, seed, options);
-  const double tau0 = std::sqrt(species[0].inertia() / kT);
+  Simulation sim = free_gas(n, kT, seed, options);
+  const double tau0 = std::sqrt(free_gas_species[0].inertia() / kT);
   const std::vector<double> times = {0.5, 1.0, 2.0, 3.0, 60.0};
-  REQUIRE(expected_collisions(n, times.back() * tau0) < 0.05);
+  REQUIRE(expected_free_collisions(n, kT, times.back() * tau0) < 0.05);
   std::vector<Quat> q0(n);
   std::vector<Vec3> w0(n), u0(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -121,7 +78,7 @@ void check_newtonian_rotor(const SimulationOptions& options, uint64_t seed, cons
       worst_w = std::max(worst_w, (sim.spin(i) - w0[i]).norm() / w0[i].norm());
     }
     for (int s = 0; s < 2; ++s) {
-      const double inertia = species[s].inertia();
+      const double inertia = free_gas_species[s].inertia();
       const double th1 = theory::newtonian_rotor_orientational_correlation(1, t, kT, inertia);
       const double th2 = theory::newtonian_rotor_orientational_correlation(2, t, kT, inertia);
       const MeanSe m1 = mean_se(c1[s]);
@@ -172,7 +129,7 @@ TEST_CASE("rotation: lazily composed free rotation matches f_l(t) and the closed
   options.rule = WaltonRule{1.0, infinity, 1.0};  // rough: orientations are advanced per event
   // Translational redraws (spins untouched: no rotational bath) bring every particle to each
   // redraw time, so each orientation is composed of ~200 free-rotation steps.
-  options.translational_redraw_interval = 0.3 * std::sqrt(species[0].inertia() / kT);
+  options.translational_redraw_interval = 0.3 * std::sqrt(free_gas_species[0].inertia() / kT);
   options.seed = 42;
   check_newtonian_rotor(options, 41, "Newtonian rotor, rough rule + translational redraws");
 }

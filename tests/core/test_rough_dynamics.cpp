@@ -28,8 +28,11 @@
 #include "core/simulation.hpp"
 #include "theory/hard_sphere_theory.hpp"
 #include "theory/homogeneous_cooling.hpp"
+#include "support/stats.hpp"
+#include "support/systems.hpp"
 
 using namespace edbd;
+using namespace edbd::test_support;
 
 namespace {
 
@@ -37,37 +40,6 @@ constexpr double kT = 0.65;
 constexpr double radius = 0.8, mass = 1.7, kfac = 0.3;
 
 ParticleState monodisperse(std::size_t n, double k = kfac) { return ParticleState::uniform(n, radius, mass, k); }
-
-ParticleState binary_mixture(std::size_t n) {
-  ParticleState s = monodisperse(n);
-  for (std::size_t i = 1; i < n; i += 2) {
-    s.radius[i] = 0.6;
-    s.mass[i] = 1.1;
-    s.inertia[i] = 0.45 * 1.1 * 0.6 * 0.6;
-  }
-  return s;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-struct MeanSe {
-  double mean = 0, se = 0;
-};
-// Mean and SE of x after merging `merge` consecutive entries into one block.
-MeanSe block_mean_se(const std::vector<double>& x, std::size_t merge) {
-  std::vector<double> b;
-  for (std::size_t k = 0; k + merge <= x.size(); k += merge)
-    b.push_back(std::accumulate(x.begin() + k, x.begin() + k + merge, 0.0) / merge);
-  MeanSe r;
-  const double n = static_cast<double>(b.size());
-  r.mean = std::accumulate(b.begin(), b.end(), 0.0) / n;
-  double var = 0.0;
-  for (double v : b) var += (v - r.mean) * (v - r.mean);
-  r.se = std::sqrt(var / (n - 1.0) / n);
-  return r;
-}
 
 double total_energy(const Simulation& sim) {
   return sim.translational_kinetic_energy() + sim.rotational_kinetic_energy();
@@ -99,11 +71,9 @@ ParticleState snapshot(const Simulation& sim) {
 TEST_CASE("rough: perfectly rough elastic spheres conserve energy and reach T_tr = T_rot",
           "[rough]") {
   const auto start = std::chrono::steady_clock::now();
-  ParticleState s = binary_mixture(500);
+  ParticleState s = rough_mixture(500);
   const double phi = 0.25;
-  const Box box = place_on_fcc_lattice(s, phi, 401);
-  assign_maxwell_boltzmann(s, kT, 402);
-  assign_random_orientations(s, 403);
+  const Box box = fcc_start(s, phi, kT, 401);
   for (auto& w : s.spin) w = Vec3::Zero();  // all energy in translation
   double momentum_scale = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) momentum_scale += s.mass[i] * s.velocity[i].norm();
@@ -189,10 +159,8 @@ TEST_CASE("rough: perfectly rough elastic spheres conserve energy and reach T_tr
 TEST_CASE("rough: energy_change counter equals the measured kinetic-energy change (Coulomb, TC)",
           "[rough]") {
   const auto start = std::chrono::steady_clock::now();
-  ParticleState s = binary_mixture(500);
-  const Box box = place_on_fcc_lattice(s, 0.2, 501);
-  assign_maxwell_boltzmann(s, kT, 502);
-  assign_random_orientations(s, 503);
+  ParticleState s = rough_mixture(500);
+  const Box box = fcc_start(s, 0.2, kT, 501);
   SimulationOptions options;
   options.kT = kT;
   options.rule = coulomb_rule(0.3, 0.9);
@@ -236,10 +204,8 @@ namespace {
 // beta = -1 rules: spins bitwise constant, orientations the closed-form free rotation of the
 // initial spin, E_rot constant, and the energy change purely normal (counter = measured change).
 void check_spins_untouched(const CollisionRule& rule, const char* label) {
-  ParticleState s = binary_mixture(500);
-  const Box box = place_on_fcc_lattice(s, 0.2, 601);
-  assign_maxwell_boltzmann(s, kT, 602);
-  assign_random_orientations(s, 603);
+  ParticleState s = rough_mixture(500);
+  const Box box = fcc_start(s, 0.2, kT, 601);
   const std::vector<Vec3> w0 = s.spin;
   const std::vector<Quat> q0 = s.orientation;
   SimulationOptions options;
@@ -405,9 +371,7 @@ TEST_CASE("rough: thesis Coulomb rule (mu = 0.5) at phi = 0.494 runs 1e6 collisi
   // output), well above that floor.
   ParticleState s = monodisperse(4000, 0.4);
   const double phi = 0.494;
-  const Box box = place_on_fcc_lattice(s, phi, 1001);
-  assign_maxwell_boltzmann(s, kT, 1002);
-  assign_random_orientations(s, 1003);
+  const Box box = fcc_start(s, phi, kT, 1001);
   SimulationOptions options;
   options.kT = kT;
   options.rule = ThesisCoulombRule{0.5};

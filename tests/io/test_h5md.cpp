@@ -13,6 +13,7 @@
 #include "io/extxyz.hpp"
 #include "io/h5md.hpp"
 #include "io/state_file.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace edbd;
 using namespace edbd::io;
@@ -20,20 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int counter = 0;
-    path = fs::temp_directory_path() /
-           ("edbd-test-h5md-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path / name; }
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("edbd-test-h5md-") {}
 };
 
 // Deterministic frame data: frame f of N particles.

@@ -14,36 +14,28 @@
 #include "core/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/state_file.hpp"
+#include "support/compare.hpp"
+#include "support/systems.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace edbd;
 using namespace edbd::io;
+using edbd::test_support::brownian_rough_options;
+using edbd::test_support::fcc_start;
+using edbd::test_support::newtonian_rough_options;
+using edbd::test_support::require_identical;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int counter = 0;
-    path = fs::temp_directory_path() /
-           ("edbd-test-io-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path / name; }
-  std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("edbd-test-io-") {}
 };
 
 ParticleState make_particles(std::size_t n = 108) {
   ParticleState s = ParticleState::uniform(n, 0.8, 1.7, 0.3);
   for (uint32_t i = 0; i < s.size(); i += 3) s.radius[i] = 0.6, s.mass[i] = 1.1, s.inertia[i] = 0.35 * 1.1 * 0.36;
-  place_on_fcc_lattice(s, 0.3, 5);
-  assign_maxwell_boltzmann(s, 0.7, 6);
-  assign_random_orientations(s, 7);
+  fcc_start(s, 0.3, 0.7, 5);
   std::mt19937_64 rng(8);
   for (uint32_t i = 0; i < s.size(); ++i) {
     s.image[i] = {static_cast<int32_t>(rng() % 7) - 3, static_cast<int32_t>(rng() % 5) - 2, -static_cast<int32_t>(i)};
@@ -134,16 +126,9 @@ TEST_CASE("io: state file round trip is bitwise", "[io][state]") {
 }
 
 TEST_CASE("io: a checkpoint through a state file resumes bitwise", "[io][state][checkpoint]") {
-  SimulationOptions brownian_rough;
-  brownian_rough.rule = coulomb_rule(0.5, 1.0);
-  brownian_rough.kT = 0.65;
-  brownian_rough.translational_redraw_interval = 0.01;
-  brownian_rough.rotational_redraw_interval = 0.003;
-  brownian_rough.seed = 99;
+  SimulationOptions brownian_rough = brownian_rough_options();
   brownian_rough.tc_time = 1e-3;
-  SimulationOptions newtonian_rough;
-  newtonian_rough.rule = coulomb_rule(0.3, 0.9);
-  newtonian_rough.tc_time = 1e-3;
+  const SimulationOptions newtonian_rough = newtonian_rough_options();
   for (const auto& options : {SimulationOptions{}, newtonian_rough, brownian_rough}) {
     auto make = [&] {
       ParticleState s = make_particles(256);
@@ -177,15 +162,7 @@ TEST_CASE("io: a checkpoint through a state file resumes bitwise", "[io][state][
     Simulation resumed = Simulation::resume(std::move(*r.engine), options);
     resumed.run_until(2.5);
     REQUIRE(straight.counters().collisions > 300);
-    REQUIRE(resumed.time() == straight.time());
-    REQUIRE(resumed.counters().collisions == straight.counters().collisions);
-    REQUIRE(resumed.counters().virial == straight.counters().virial);
-    for (uint32_t i = 0; i < straight.size(); ++i) {
-      REQUIRE(resumed.unwrapped_position(i) == straight.unwrapped_position(i));
-      REQUIRE(resumed.velocity(i) == straight.velocity(i));
-      REQUIRE(resumed.spin(i) == straight.spin(i));
-      REQUIRE(resumed.orientation(i).coeffs() == straight.orientation(i).coeffs());
-    }
+    require_identical(resumed, straight);
   }
 }
 

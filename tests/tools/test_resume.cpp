@@ -1,5 +1,7 @@
 // Kill and resume (issue 4, deliverable 5): stage programs killed with SIGKILL at pseudo-random
 // moments and resumed with --resume end with output bitwise identical to an uninterrupted run.
+#include <algorithm>
+
 #include "tool_runner.hpp"
 
 using namespace tools_test;
@@ -116,20 +118,23 @@ TEST_CASE("edbd-produce killed ten times and resumed gives the uninterrupted tra
   INFO(describe(r));
   REQUIRE(r.status == 0);
   INFO("uninterrupted run: " << r.seconds << " s");
-  REQUIRE(r.seconds > 1.5);  // enough wall time for ten kills in [0.1, 0.35] s each
+  REQUIRE(r.seconds > 0.5);
   CHECK(listing(ref) == std::set<std::string>{"t.h5md"});
 
-  // Ten kills at fixed-seed pseudo-random moments, resumed each time.
+  // Ten kills at fixed-seed pseudo-random moments, resumed each time. The delays, in [0.1, 0.35] s
+  // for an uninterrupted run of ~3.3 s (Release, one core), shrink on faster machines so that all
+  // ten kills hit a running program (checked).
+  const double scale = std::clamp(r.seconds / 3.3, 0.3, 1.0);
   std::mt19937 rng(20240501u);
-  std::uniform_real_distribution<double> delay(0.10, 0.35);
+  std::uniform_real_distribution<double> delay(0.10 * scale, 0.35 * scale);
   const fs::path out = killed / "t.h5md";
   kill_and_resume(produce_program, b, out, 10, rng, delay, work.path());
   check_same_trajectory(ref_out, out);
   CHECK_FALSE(fs::exists(out.string() + ".partial"));
 }
 
-TEST_CASE("edbd-produce and edbd-equilibrate leave no stale temporaries after kills and a resume",
-          "[tools][resume][!mayfail]") {
+TEST_CASE("edbd-produce leaves no stale checkpoint temporaries after kills and a resume",
+          "[tools][resume]") {
   // A SIGKILL during a checkpoint write leaves '<out>.checkpoint.h5.tmp-<pid>' behind (nothing can
   // remove it in the killed process); the resumed run should clean up such stale temporaries.
   TempDir work("resume-stale");
@@ -171,7 +176,7 @@ TEST_CASE("edbd-equilibrate killed and resumed gives the uninterrupted state bit
   CHECK_FALSE(s.engine.has_value());
 }
 
-TEST_CASE("--resume without a checkpoint is one clear error", "[tools][resume][errors]") {
+TEST_CASE("resuming without a checkpoint (--resume) is one clear error", "[tools][resume][errors]") {
   TempDir work("resume-none");
   const fs::path dir = work / "run";
   fs::create_directories(dir);
@@ -189,5 +194,51 @@ TEST_CASE("--resume without a checkpoint is one clear error", "[tools][resume][e
     CHECK(r.err.find("checkpoint") != std::string::npos);
     CHECK_FALSE(fs::exists(out));
     CHECK(listing(dir) == before);
+  }
+}
+
+TEST_CASE("resuming (--resume) with another config or seed than the checkpoint is one clear error",
+          "[tools][resume][errors]") {
+  // The checkpoint records the config and seed of the interrupted run; continuing it under other
+  // parameters would write a trajectory that matches neither (and a provenance that lies).
+  TempDir work("resume-mismatch");
+  const fs::path dir = work / "run";
+  fs::create_directories(dir);
+  const fs::path a = dir / "a.h5", b = dir / "b.h5", t = dir / "t.h5md";
+  REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
+  REQUIRE(run(equilibrate_program, stage_args(a, b), work.path()).status == 0);
+  // A short run (duration 20 overrides 150), killed soon after its first checkpoint.
+  const auto args = cat(stage_args(b, t), sets({"produce.duration=20"}));
+  {
+    Process p(produce_program, args, work.path());
+    REQUIRE(wait_for_file(p, checkpoint_of(t), 20.0));
+    sleep_s(0.05);
+    p.kill();
+    REQUIRE_FALSE(p.wait().exited);
+  }
+  const fs::path partial = t.string() + ".partial";
+  REQUIRE(fs::exists(partial));
+  // A kill during a checkpoint write leaves its temporary; every later run removes such
+  // leftovers of dead writers, so they are not part of the state to compare.
+  for (const auto& name : listing(dir))
+    if (name.find(".tmp-") != std::string::npos) fs::remove(dir / name);
+  const auto before = listing(dir);
+  const auto ckpt_bytes = read_text(checkpoint_of(t));
+  const auto partial_bytes = read_text(partial);
+  const std::vector<std::vector<std::string>> changes{
+      {"--seed", "54321"}, sets({"produce.duration=19"}), sets({"dynamics.friction=0.4"})};
+  for (const auto& change : changes) {
+    INFO("--resume with " << change[0] << " " << change[1]);
+    // The state of the killed run, restored for each attempt.
+    for (const auto& name : listing(dir))
+      if (!before.count(name)) fs::remove(dir / name);
+    write_text(checkpoint_of(t), ckpt_bytes);
+    write_text(partial, partial_bytes);
+    const Result r = run(produce_program, cat(cat(args, change), {"--resume"}), work.path());
+    INFO(describe(r));
+    check_one_error_line(r, "edbd-produce");
+    CHECK_FALSE(fs::exists(t));
+    CHECK(listing(dir) == before);
+    CHECK(read_text(checkpoint_of(t)) == ckpt_bytes);
   }
 }
