@@ -1,8 +1,10 @@
 #pragma once
 // Event calendar: one pending event per particle, ordered by (time, particle id) so that ties
-// are broken deterministically. Indexed binary heap holding a copy of each key next to its id
-// (sifting never touches the per-particle arrays: cache-friendly for large N): O(log N) per
-// update, O(N) bulk rebuild, memory fixed at one entry per particle (it can never grow).
+// are broken deterministically. Indexed 4-ary heap holding a copy of each key next to its id
+// (sifting never touches the per-particle arrays, and a node's four children share one or two
+// cache lines: half the depth of a binary heap): O(log N) per update, O(N) bulk rebuild,
+// memory fixed at one entry per particle (it can never grow).
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -19,13 +21,14 @@ class EventQueue {
     heap_.resize(n);
     slot_.resize(n);
     for (uint32_t i = 0; i < n; ++i) heap_[i] = {(*times_)[i], i}, slot_[i] = i;
-    for (uint32_t k = n / 2; k-- > 0;) sift_down(k);
+    for (uint32_t k = n / arity + 1; k-- > 0;)
+      if (k < n) sift_down(k);
   }
   // The key of particle i changed: restore heap order.
   void update(uint32_t i) {
     const uint32_t k = slot_[i];
     heap_[k].time = (*times_)[i];
-    if (k > 0 && before(heap_[k], heap_[(k - 1) / 2]))
+    if (k > 0 && before(heap_[k], heap_[(k - 1) / arity]))
       sift_up(k);
     else
       sift_down(k);
@@ -37,7 +40,7 @@ class EventQueue {
   // Heap invariant holds everywhere (for tests).
   bool valid() const {
     for (uint32_t k = 1; k < heap_.size(); ++k)
-      if (before(heap_[k], heap_[(k - 1) / 2])) return false;
+      if (before(heap_[k], heap_[(k - 1) / arity])) return false;
     for (uint32_t k = 0; k < heap_.size(); ++k)
       if (slot_[heap_[k].id] != k || heap_[k].time != (*times_)[heap_[k].id]) return false;
     return true;
@@ -47,6 +50,7 @@ class EventQueue {
   }
 
  private:
+  static constexpr uint32_t arity = 4;
   struct Entry {
     double time;
     uint32_t id;
@@ -58,7 +62,7 @@ class EventQueue {
   void sift_up(uint32_t k) {
     const Entry e = heap_[k];
     while (k > 0) {
-      const uint32_t parent = (k - 1) / 2;
+      const uint32_t parent = (k - 1) / arity;
       if (!before(e, heap_[parent])) break;
       place(k, heap_[parent]);
       k = parent;
@@ -69,9 +73,12 @@ class EventQueue {
     const uint32_t n = static_cast<uint32_t>(heap_.size());
     const Entry e = heap_[k];
     for (;;) {
-      uint32_t child = 2 * k + 1;
-      if (child >= n) break;
-      if (child + 1 < n && before(heap_[child + 1], heap_[child])) ++child;
+      const uint32_t first = arity * k + 1;
+      if (first >= n) break;
+      const uint32_t last = std::min(first + arity, n);
+      uint32_t child = first;
+      for (uint32_t c = first + 1; c < last; ++c)
+        if (before(heap_[c], heap_[child])) child = c;
       if (!before(heap_[child], e)) break;
       place(k, heap_[child]);
       k = child;

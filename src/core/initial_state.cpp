@@ -1,5 +1,7 @@
 #include "core/initial_state.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -17,6 +19,14 @@ Vec3 uniform_in_ball(RandomStream& rng, double rho) {
     const Vec3 u(2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1);
     if (u.squaredNorm() <= 1.0) return rho * u;
   }
+}
+
+// Interleaved bits of three 21-bit coordinates.
+uint64_t morton_code(const std::array<uint32_t, 3>& c) {
+  uint64_t code = 0;
+  for (int bit = 0; bit < 21; ++bit)
+    for (int k = 0; k < 3; ++k) code |= static_cast<uint64_t>((c[k] >> bit) & 1u) << (3 * bit + k);
+  return code;
 }
 
 }  // namespace
@@ -43,15 +53,21 @@ Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed, double dis
     throw std::invalid_argument("phi = " + std::to_string(phi) +
                                 " is above FCC close packing for these radii");
   static const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  // Unit cells in Morton (Z-curve) order, so that neighbouring particles have nearby ids and
+  // their data share cache lines and pages throughout the run.
+  std::vector<std::array<uint32_t, 3>> unit_cells;
+  for (uint32_t z = 0; z < cells; ++z)
+    for (uint32_t y = 0; y < cells; ++y)
+      for (uint32_t x = 0; x < cells; ++x) unit_cells.push_back({x, y, z});
+  std::sort(unit_cells.begin(), unit_cells.end(),
+            [](const auto& a, const auto& b) { return morton_code(a) < morton_code(b); });
   RandomStream rng(seed, make_stream_id(RandomPurpose::initial_positions, 0), 0);
   std::size_t i = 0;
-  for (std::size_t z = 0; z < cells; ++z)
-    for (std::size_t y = 0; y < cells; ++y)
-      for (std::size_t x = 0; x < cells; ++x)
-        for (const auto& b : basis) {
-          const Vec3 site = lattice * Vec3(x + b[0] + 0.25, y + b[1] + 0.25, z + b[2] + 0.25);
-          s.position[i++] = box.wrap(site + uniform_in_ball(rng, displacement));
-        }
+  for (const auto& [x, y, z] : unit_cells)
+    for (const auto& b : basis) {
+      const Vec3 site = lattice * Vec3(x + b[0] + 0.25, y + b[1] + 0.25, z + b[2] + 0.25);
+      s.position[i++] = box.wrap(site + uniform_in_ball(rng, displacement));
+    }
   return box;
 }
 
