@@ -251,15 +251,16 @@ Vec3 Simulation::separation(uint32_t i, uint32_t j) const {
                            (state_.position[j] + state_.velocity[j] * (now_ - state_.local_time[j])));
 }
 
+bool Simulation::centres_within_reach(uint32_t i, uint32_t j, const Vec3& shift) const {
+  const double reach = state_.radius[i] + state_.radius[j] + skin_;
+  return (list_centre_[i] - (list_centre_[j] + shift)).squaredNorm() < reach * reach;
+}
+
 void Simulation::build_all_lists() {
-  for (uint32_t i = 0; i < size(); ++i) {
+  for (uint32_t i = 0; i < size(); ++i)
     cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3& shift) {
-      if (j <= i) return;
-      const double reach = state_.radius[i] + state_.radius[j] + skin_;
-      if ((list_centre_[i] - (list_centre_[j] + shift)).squaredNorm() < reach * reach)
-        neighbours_.link(i, j);
+      if (j > i && centres_within_reach(i, j, shift)) neighbours_.link(i, j);
     });
-  }
 }
 
 void Simulation::rebuild_list(uint32_t i) {
@@ -274,10 +275,7 @@ void Simulation::rebuild_list(uint32_t i) {
   neighbours_.unlink_all(i);
   cells_.move(i, cells_.cell_at(list_centre_[i]));
   cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3& shift) {
-    if (j == i) return;
-    const double reach = state_.radius[i] + state_.radius[j] + skin_;
-    if ((list_centre_[i] - (list_centre_[j] + shift)).squaredNorm() < reach * reach)
-      neighbours_.link(i, j);
+    if (j != i && centres_within_reach(i, j, shift)) neighbours_.link(i, j);
   });
   ++counters_.list_rebuilds;
 }

@@ -140,6 +140,7 @@ class Simulation {
   bool execute_next_event_before(double t_limit);     // false when no event before t_limit
   void execute_collision(uint32_t i, uint32_t j);
   void rebuild_list(uint32_t i);                      // centre of i to its position, new list
+  bool centres_within_reach(uint32_t i, uint32_t j, const Vec3& shift) const;  // list criterion
   void translational_redraw();
   void predict_all();
   void build_all_lists();
