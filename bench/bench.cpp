@@ -9,7 +9,14 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "cli/config.hpp"
 #include "core/initial_state.hpp"
+#include "io/h5md.hpp"
+#include "pipeline/stages.hpp"
 #include "core/random.hpp"
 #include "core/simulation.hpp"
 #include "core/version.hpp"
@@ -121,6 +128,58 @@ void thesis_brownian_case(double t_total) {
   std::fflush(stdout);
 }
 
+// Analysis speed: all observables of 1000 frames of 1372 particles (issue "analysis program").
+void analysis_case() {
+  const std::size_t n = 1372, frames = 1000;
+  const double phi = 0.3, duration = 100.0;
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("edbd-bench-" + std::to_string(::getpid()) + ".h5md");
+  {
+    Simulation sim = newtonian_system(n, phi, 7);
+    sim.run_collisions(20 * n);
+    io::H5mdSetup setup;
+    setup.species.assign(n, 0), setup.radius.assign(n, 1.0), setup.mass.assign(n, 1.0);
+    setup.extra_observables = {"collision_virial", "collisions"};
+    io::H5mdWriter writer(path, setup);
+    const double t0 = sim.time(), w0 = sim.counters().virial;
+    for (std::size_t f = 0; f < frames; ++f) {
+      sim.run_until(t0 + duration * static_cast<double>(f) / frames);
+      const ParticleState s = sim.snapshot();
+      io::H5mdFrame frame;
+      frame.step = static_cast<int64_t>(f), frame.time = sim.time() - t0, frame.box_edge = sim.box().edge;
+      frame.position = s.position, frame.image = s.image, frame.velocity = s.velocity;
+      frame.orientation = s.orientation;
+      frame.translational_kinetic_energy = sim.translational_kinetic_energy() / n;
+      frame.rotational_kinetic_energy = sim.rotational_kinetic_energy() / n;
+      frame.extra_observables = {{"collision_virial", sim.counters().virial - w0},
+                                 {"collisions", static_cast<double>(sim.counters().collisions)}};
+      writer.write_frame(frame);
+    }
+    writer.close();
+  }
+  cli::Invocation inv;
+  inv.program = "edbd-bench";
+  inv.config.system.n_particles = n;
+  inv.config.system.packing_fraction = phi;
+  inv.config.dynamics.mode = cli::DynamicsMode::newtonian;
+  inv.config.produce.duration = duration;
+  inv.config.analyse.structure_frames = frames;
+  inv.quiet = true;
+  inv.output = (std::filesystem::temp_directory_path() / ("edbd-bench-" + std::to_string(::getpid()) + ".results.h5")).string();
+  const auto t0 = std::chrono::steady_clock::now();
+  pipeline::analyse(inv, {path.string()});
+  const double wall = seconds_since(t0);
+  std::printf("case=e_analysis N=%zu frames=%zu phi=%.3f observables=all structure_frames=%zu wall_s=%.2f "
+              "frames_per_s=%.4g version=%s\n",
+              n, frames, phi, frames, wall, frames / wall, version);
+  const std::filesystem::path stem = std::filesystem::path(inv.output).replace_extension();
+  for (const char* t : {"energies", "dynamics", "rdf", "structure_factor"})
+    std::filesystem::remove(stem.string() + "." + t + ".csv");
+  std::filesystem::remove(inv.output);
+  std::filesystem::remove(path);
+  std::fflush(stdout);
+}
+
 bool wanted(const std::vector<std::string>& cases, const std::string& name) {
   if (cases.empty()) return true;
   for (const auto& c : cases)
@@ -135,7 +194,7 @@ int main(int argc, char** argv) {
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--help") || !std::strcmp(argv[k], "-h")) {
       std::printf("usage: edbd-bench [--skin fraction] [--brownian-time t] [case-prefix ...]\ncases: a_1372_phi0.494 b_1e5_phi0.45 "
-                  "c_scaling_1e3 c_scaling_1e4 c_scaling_1e5 c_scaling_1e6 d_thesis_brownian\n");
+                  "c_scaling_1e3 c_scaling_1e4 c_scaling_1e5 c_scaling_1e6 d_thesis_brownian e_analysis\n");
       return 0;
     }
     if (!std::strcmp(argv[k], "--brownian-time") && k + 1 < argc) {
@@ -155,5 +214,6 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 4; ++k)
     if (wanted(cases, names[k])) newtonian_case(names[k], sizes[k], 0.45, 20, k < 3 ? 50 : 20);
   if (wanted(cases, "d_thesis_brownian")) thesis_brownian_case(g_brownian_time);
+  if (wanted(cases, "e_analysis")) analysis_case();
   return 0;
 }

@@ -14,7 +14,12 @@ target_include_directories(edbd_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generate
 # Layer 2: analysis library (observables of trajectories; no simulation code).
 file(GLOB EDBD_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp)
 add_library(edbd_analysis STATIC ${EDBD_ANALYSIS_SOURCES})
-target_link_libraries(edbd_analysis PUBLIC edbd_core)
+target_link_libraries(edbd_analysis PUBLIC edbd_core edbd_theory)
+find_package(PkgConfig REQUIRED)  # FFTW3 (analysis/structure.cpp, S(k))
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+target_link_libraries(edbd_analysis PUBLIC PkgConfig::FFTW3)
+find_package(GSL REQUIRED)  # fits (analysis/fits.cpp)
+target_link_libraries(edbd_analysis PUBLIC GSL::gsl)
 
 # Layer 2: command-line and config layer shared by the stage programs.
 find_package(yaml-cpp REQUIRED)
@@ -29,6 +34,6 @@ file(GLOB EDBD_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
 add_library(edbd_io STATIC ${EDBD_IO_SOURCES})
 target_include_directories(edbd_io PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(edbd_io PUBLIC ${HDF5_C_DEFINITIONS})
-target_link_libraries(edbd_io PUBLIC edbd_core ${HDF5_C_LIBRARIES})
+target_link_libraries(edbd_io PUBLIC edbd_core edbd_analysis ${HDF5_C_LIBRARIES})
 
 add_subdirectory(tools)

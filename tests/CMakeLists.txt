@@ -35,7 +35,8 @@ if(tools_tests AND TARGET edbd-init AND TARGET edbd-equilibrate AND TARGET edbd-
   target_compile_definitions(test_tools PRIVATE
     EDBD_INIT_PROGRAM="$<TARGET_FILE:edbd-init>"
     EDBD_EQUILIBRATE_PROGRAM="$<TARGET_FILE:edbd-equilibrate>"
-    EDBD_PRODUCE_PROGRAM="$<TARGET_FILE:edbd-produce>")
-  add_dependencies(test_tools edbd-init edbd-equilibrate edbd-produce)
+    EDBD_PRODUCE_PROGRAM="$<TARGET_FILE:edbd-produce>"
+    EDBD_ANALYSE_PROGRAM="$<TARGET_FILE:edbd-analyse>")
+  add_dependencies(test_tools edbd-init edbd-equilibrate edbd-produce edbd-analyse)
   catch_discover_tests(test_tools TEST_PREFIX "tools: " PROPERTIES TIMEOUT 300)
 endif()

@@ -68,6 +68,9 @@ BondOrder bond_order_q6(const std::vector<Vec3>& positions, const Box& box, doub
     if (bonds[i] > 0) result.local_q6[i] = std::sqrt(norm * sum) / bonds[i];
     result.mean_local_q6 += result.local_q6[i] / static_cast<double>(n);
   }
+  // Random directions: each unordered bond enters twice with the same Y_6m (l even), so
+  // <|sum Y|^2> = 2 total_bonds (2l + 1) / (4 pi) and Q6 ~ sqrt(2 / total_bonds).
+  if (total_bonds > 0) result.random_q6 = std::sqrt(2.0 / static_cast<double>(total_bonds));
   if (total_bonds > 0) {
     double sum = 0.0;
     for (const Complex& c : total) sum += std::norm(c);

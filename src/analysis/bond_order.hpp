@@ -12,6 +12,7 @@ struct BondOrder {
   double global_q6 = 0.0;          // Q6 from the bond-averaged q6m (FCC 0.5745, fluid ~ N_b^-1/2)
   double mean_local_q6 = 0.0;      // <q6(i)> over particles
   double solid_fraction = 0.0;     // particles with >= min_solid_bonds bonds of d6 > 0.7
+  double random_q6 = 0.0;          // Q6 expected for random bond directions, sqrt(2 / bonds)
   std::vector<double> local_q6;    // q6(i)
 };
 

@@ -483,8 +483,9 @@ std::vector<Param> build_registry() {
                          "disables)."));
   r.push_back(real_param("equilibrate", &C::equilibrate, "q6_max", &EquilibrateConfig::q6_max,
                          unit_half_open, "dimensionless", "Q6",
-                         "Criterion: global Steinhardt bond order Q6 at most this (liquid ~ "
-                         "(6 N)^-1/2, perfect fcc 0.575); flags crystal remnants (1 disables)."));
+                         "Criterion: global Steinhardt bond order Q6 below this plus three times "
+                         "its value for random bond directions, sqrt(2 / bonds) (perfect fcc "
+                         "0.575); flags crystal remnants (1 disables)."));
   r.push_back(real_param(
       "equilibrate", &C::equilibrate, "q6_cutoff_sigma", &EquilibrateConfig::q6_cutoff_sigma,
       RealRange{1.0, infinity, false, false}, "sigma", "",
@@ -508,6 +509,23 @@ std::vector<Param> build_registry() {
                          &ProduceConfig::observable_interval, positive, "time", "",
                          "Simulated time between the regularly spaced frames written besides the "
                          "log-spaced ones (energies, pressure and structure are sampled there)."));
+  // ---- analyse
+  r.push_back(real_param("analyse", &C::analyse, "fs_k_sigma", &AnalyseConfig::fs_k_sigma, positive,
+                         "1/sigma", "k sigma",
+                         "Wave number of the self-intermediate scattering function F_s(k, t), in "
+                         "units of 1/sigma (the thesis's 7: the main peak of S(k))."));
+  r.push_back(real_param("analyse", &C::analyse, "rdf_bin_sigma", &AnalyseConfig::rdf_bin_sigma,
+                         positive, "sigma", "", "Bin width of g(r) in units of sigma."));
+  r.push_back(real_param("analyse", &C::analyse, "sk_max_sigma", &AnalyseConfig::sk_max_sigma,
+                         non_negative, "1/sigma", "",
+                         "Largest k sigma of S(k); it must stay below half the FFT grid's Nyquist "
+                         "wave number, pi M / (2 L); 0 = that limit."));
+  r.push_back(int_param("analyse", &C::analyse, "fft_grid", &AnalyseConfig::fft_grid,
+                        IntRange{8, 1024}, "count", "M", "FFT grid points per side for S(k)."));
+  r.push_back(int_param("analyse", &C::analyse, "structure_frames", &AnalyseConfig::structure_frames,
+                        IntRange{1, 1000000}, "count", "",
+                        "Frames, evenly picked from the trajectory, over which g(r), S(k) and Q6 "
+                        "are averaged."));
   // ---- run
   r.push_back(int_param("run", &C::run, "seed", &RunConfig::seed,
                         IntRange{0, std::numeric_limits<uint64_t>::max()}, "integer", "",

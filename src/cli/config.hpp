@@ -122,6 +122,15 @@ struct ProduceConfig {
   bool operator==(const ProduceConfig&) const = default;
 };
 
+struct AnalyseConfig {
+  double fs_k_sigma = 7.0;        // k sigma of F_s(k, t)
+  double rdf_bin_sigma = 0.02;    // g(r) bin width / sigma
+  double sk_max_sigma = 0.0;      // largest k sigma of S(k); 0 = the FFT grid's limit
+  uint64_t fft_grid = 64;         // FFT grid points per side for S(k)
+  uint64_t structure_frames = 50; // frames (the regular ones, evenly picked) for g(r), S(k), Q6
+  bool operator==(const AnalyseConfig&) const = default;
+};
+
 struct RunConfig {
   uint64_t seed = 1;
   double progress_interval_s = 30.0;
@@ -136,6 +145,7 @@ struct Config {
   DynamicsConfig dynamics;
   EquilibrateConfig equilibrate;
   ProduceConfig produce;
+  AnalyseConfig analyse;
   RunConfig run;
   bool operator==(const Config&) const = default;
 };

@@ -1,5 +1,7 @@
 #include "io/extxyz.hpp"
 
+#include "io/text.hpp"
+
 #include <charconv>
 #include <cmath>
 
@@ -7,16 +9,6 @@
 #include "io/h5md.hpp"
 
 namespace edbd::io {
-
-namespace {
-
-void put(std::string& s, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
-}
-
-}  // namespace
 
 ExtxyzWriter::ExtxyzWriter(const std::filesystem::path& path, bool append)
     : name_(path.string()), out_(path, append ? std::ios::app : std::ios::trunc) {
@@ -35,24 +27,24 @@ void ExtxyzWriter::write_frame(const ExtxyzFrame& f) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {
       if (r || c) s += ' ';
-      put(s, r == c ? f.box_edge : 0.0);
+      append_shortest(s, r == c ? f.box_edge : 0.0);
     }
   s += "\" Origin=\"0 0 0\" pbc=\"T T T\" Time=";
-  put(s, f.time);
+  append_shortest(s, f.time);
   s += " Properties=species:S:1:pos:R:3:radius:R:1:orientation:R:4\n";
   for (std::size_t i = 0; i < n; ++i) {
     s += 'T';
     s += std::to_string(f.species[i]);
     for (int k = 0; k < 3; ++k) {
       s += ' ';
-      put(s, f.position[i][k]);
+      append_shortest(s, f.position[i][k]);
     }
     s += ' ';
-    put(s, f.radius[i]);
+    append_shortest(s, f.radius[i]);
     const Quat& q = f.orientation[i];
     for (double c : {q.x(), q.y(), q.z(), q.w()}) {
       s += ' ';
-      put(s, c);
+      append_shortest(s, c);
     }
     s += '\n';
   }

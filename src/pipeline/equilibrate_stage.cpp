@@ -95,11 +95,14 @@ int equilibrate(const cli::Invocation& invocation) {
            << " sigma^2 (need >= " << criterion.min_msd_sigma2 << "), F_s(k sigma = "
            << criterion.fs_k_sigma << ") = " << monitor.fs.back() << " (need < "
            << criterion.fs_threshold << "), Q6 = " << monitor.q6.back() << " (need < "
-           << criterion.q6_max << "), solid fraction " << monitor.solid_fraction.back();
+           << criterion.q6_max + 3.0 * order.random_q6 << "), solid fraction " << monitor.solid_fraction.back();
     invocation.log() << invocation.program << ": " << status.str() << "\n";
+    // Crystallinity: Q6 below q6_max plus three times its value for random bond directions
+    // (a small or dilute fluid has few bonds and a large random Q6; a crystal has ~0.57).
+    const double q6_limit = criterion.q6_max + 3.0 * order.random_q6;
     const bool equilibrated = monitor.msd_sigma2.back() >= criterion.min_msd_sigma2 &&
                               monitor.fs.back() < criterion.fs_threshold &&
-                              monitor.q6.back() < criterion.q6_max;
+                              monitor.q6.back() < q6_limit;
     if (equilibrated) {
       const std::map<std::string, double> observables{
           {"equilibration_time", monitor.time.back()},

@@ -8,11 +8,17 @@
 
 namespace edbd::pipeline {
 
+std::vector<double> production_origins(const cli::ProduceConfig& produce, double start) {
+  std::vector<double> origins;
+  for (uint64_t k = 0; k < produce.n_origins; ++k)
+    origins.push_back(start + produce.duration * static_cast<double>(k) / static_cast<double>(produce.n_origins));
+  return origins;
+}
+
 std::vector<double> production_frame_times(const cli::ProduceConfig& produce, double start) {
   const double end = start + produce.duration;
   std::vector<double> times{end};
-  for (uint64_t k = 0; k < produce.n_origins; ++k) {
-    const double origin = start + produce.duration * static_cast<double>(k) / static_cast<double>(produce.n_origins);
+  for (const double origin : production_origins(produce, start)) {
     times.push_back(origin);
     for (uint64_t j = 0;; ++j) {
       const double lag = produce.min_lag * std::pow(10.0, static_cast<double>(j) / produce.frames_per_decade);

@@ -59,6 +59,14 @@ int equilibrate(const cli::Invocation& invocation);
 // origins, with energies and pressure. Returns the exit status.
 int produce(const cli::Invocation& invocation);
 
+// Stage 4: analysis of one or several trajectories of the same state point (ensemble mode):
+// energies, MSD, <P1>, <P2>, F_s, alpha_2, g(r), S(k), pressure, Q6 and the fitted D_t, D_r;
+// an HDF5 results file plus one CSV per table. Returns the exit status.
+int analyse(const cli::Invocation& invocation, const std::vector<std::string>& trajectories);
+
+// Time origins of the production run (the same arithmetic as its frame schedule).
+std::vector<double> production_origins(const cli::ProduceConfig& produce, double start);
+
 // Frame times of the production run: for each origin k duration / n_origins, the origin and
 // log-spaced lags min_lag 10^(j / frames_per_decade) below the end; sorted, unique.
 std::vector<double> production_frame_times(const cli::ProduceConfig& produce, double start);

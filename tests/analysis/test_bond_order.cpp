@@ -46,6 +46,7 @@ TEST_CASE("analysis: Q6 of a random gas is small and finds no solid", "[analysis
   const auto q = analysis::bond_order_q6(r, Box(20.0), 1.6);
   // Random bond directions: |Q6|^2 ~ 1/N_bonds; N_bonds ~ 4000 * 0.5 * (4/3 pi 1.6^3) * 0.5 = 34000
   CHECK(q.global_q6 < 5.0 / std::sqrt(34000.0));
+  CHECK(q.global_q6 < 4.0 * q.random_q6);  // the reference scale the equilibration criterion uses
   CHECK(q.solid_fraction < 0.01);
 }
 

@@ -63,7 +63,7 @@ TEST_CASE("cli: the registry documents every parameter and matches the defaults"
     CHECK(find_parameter(p.name) == &p);
   }
   CHECK((sections() ==
-         std::vector<std::string>{"system", "init", "dynamics", "equilibrate", "produce", "run"}));
+         std::vector<std::string>{"system", "init", "dynamics", "equilibrate", "produce", "analyse", "run"}));
   // A few defaults of the thesis's standard system.
   CHECK(find_parameter("system.n_particles")->default_value == "1372");
   CHECK(find_parameter("dynamics.dt_t")->default_value == "0.01");

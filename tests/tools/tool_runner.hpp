@@ -35,6 +35,7 @@ namespace fs = std::filesystem;
 inline const std::string init_program = EDBD_INIT_PROGRAM;
 inline const std::string equilibrate_program = EDBD_EQUILIBRATE_PROGRAM;
 inline const std::string produce_program = EDBD_PRODUCE_PROGRAM;
+inline const std::string analyse_program = EDBD_ANALYSE_PROGRAM;
 
 // A fresh directory under the system temporary directory, removed on destruction.
 class TempDir {

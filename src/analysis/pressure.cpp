@@ -1,0 +1,41 @@
+#include "analysis/pressure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace edbd::analysis {
+
+BlockEstimate compressibility_factor(const std::vector<double>& times, const std::vector<double>& virial,
+                                     const std::vector<double>& kT, double n_particles, int n_blocks) {
+  if (times.size() != virial.size() || times.size() != kT.size() || times.size() < 2)
+    throw std::invalid_argument("pressure: need at least two frames of time, virial and kT");
+  if (n_blocks < 2) throw std::invalid_argument("pressure: need at least two blocks");
+  const double t0 = times.front(), t1 = times.back();
+  std::vector<std::size_t> ends{0};
+  for (int b = 1; b <= n_blocks; ++b) {
+    const double target = t0 + (t1 - t0) * b / n_blocks;
+    const auto it = std::lower_bound(times.begin(), times.end(), target);
+    std::size_t f = static_cast<std::size_t>(it - times.begin());
+    if (f > 0 && (f == times.size() || target - times[f - 1] < times[f] - target)) --f;
+    if (f > ends.back()) ends.push_back(f);
+  }
+  std::vector<double> z;
+  for (std::size_t b = 1; b < ends.size(); ++b) {
+    const std::size_t a = ends[b - 1], e = ends[b];
+    double kT_mean = 0.0;
+    for (std::size_t f = a; f <= e; ++f) kT_mean += kT[f] / static_cast<double>(e - a + 1);
+    z.push_back(1.0 + (virial[e] - virial[a]) / (3.0 * n_particles * kT_mean * (times[e] - times[a])));
+  }
+  BlockEstimate out;
+  out.blocks = static_cast<int>(z.size());
+  for (double v : z) out.mean += v / static_cast<double>(z.size());
+  if (z.size() > 1) {
+    double var = 0.0;
+    for (double v : z) var += (v - out.mean) * (v - out.mean);
+    out.error = std::sqrt(var / static_cast<double>(z.size() - 1) / static_cast<double>(z.size()));
+  }
+  return out;
+}
+
+}  // namespace edbd::analysis

@@ -1,0 +1,45 @@
+#include "analysis/table.hpp"
+
+#include <cmath>
+
+namespace edbd::analysis {
+
+Table ensemble_table(const std::vector<Table>& systems) {
+  if (systems.empty()) throw std::invalid_argument("ensemble of no systems");
+  const Table& first = systems.front();
+  for (const Table& t : systems)
+    if (t.columns != first.columns || t.values.front() != first.values.front())
+      throw std::invalid_argument("table " + first.name +
+                                  ": systems differ in columns or abscissa (not the same state point and schedule?)");
+  Table out;
+  out.name = first.name;
+  out.add_column(first.columns.front(), first.values.front());
+  const double m = static_cast<double>(systems.size());
+  for (std::size_t c = 1; c < first.columns.size(); ++c) {
+    const std::string& name = first.columns[c];
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, "_err") == 0) {
+      // A per-system error column: the error of the ensemble mean it implies, sqrt(sum e^2) / M.
+      std::vector<double> propagated(first.rows(), 0.0);
+      for (std::size_t r = 0; r < first.rows(); ++r) {
+        for (const Table& t : systems) propagated[r] += t.values[c][r] * t.values[c][r];
+        propagated[r] = std::sqrt(propagated[r]) / m;
+      }
+      out.add_column(name, propagated);
+      continue;
+    }
+    std::vector<double> mean(first.rows(), 0.0), se(first.rows(), 0.0);
+    for (std::size_t r = 0; r < first.rows(); ++r) {
+      for (const Table& t : systems) mean[r] += t.values[c][r] / m;
+      if (systems.size() > 1) {
+        double var = 0.0;
+        for (const Table& t : systems) var += (t.values[c][r] - mean[r]) * (t.values[c][r] - mean[r]);
+        se[r] = std::sqrt(var / (m - 1.0) / m);
+      }
+    }
+    out.add_column(first.columns[c], mean);
+    out.add_column(first.columns[c] + "_se", se);
+  }
+  return out;
+}
+
+}  // namespace edbd::analysis

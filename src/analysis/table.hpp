@@ -1,0 +1,34 @@
+#pragma once
+// A named-column table of doubles: what the analysis hands to the writers (HDF5 and CSV).
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace edbd::analysis {
+
+struct Table {
+  std::string name;                        // e.g. "msd"
+  std::vector<std::string> columns;        // first column: the abscissa (lag, r, k, time)
+  std::vector<std::vector<double>> values;  // values[c][row]
+
+  void add_column(std::string column, std::vector<double> data) {
+    if (!values.empty() && data.size() != values.front().size())
+      throw std::invalid_argument("table " + name + ": column " + column + " has another length");
+    columns.push_back(std::move(column));
+    values.push_back(std::move(data));
+  }
+  std::size_t rows() const { return values.empty() ? 0 : values.front().size(); }
+  const std::vector<double>& column(const std::string& c) const {
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      if (columns[k] == c) return values[k];
+    throw std::invalid_argument("table " + name + " has no column " + c);
+  }
+};
+
+// Mean and standard error across independent systems of tables with the same abscissa: the
+// first column is kept, every other column c becomes c (mean) and c_se (standard error of the
+// mean over systems; zero for a single system), except per-system error columns "*_err", which
+// become the propagated error of the mean, sqrt(sum e^2) / M. Throws if the abscissae differ.
+Table ensemble_table(const std::vector<Table>& systems);
+
+}  // namespace edbd::analysis

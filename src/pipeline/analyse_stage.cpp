@@ -1,0 +1,195 @@
+#include <cmath>
+
+#include "analysis/bond_order.hpp"
+#include "analysis/correlations.hpp"
+#include "analysis/fits.hpp"
+#include "analysis/pressure.hpp"
+#include "analysis/structure.hpp"
+#include "analysis/table.hpp"
+#include "io/atomic_file.hpp"
+#include "io/h5md.hpp"
+#include "io/tables.hpp"
+#include "pipeline/stages.hpp"
+
+namespace edbd::pipeline {
+
+namespace {
+
+using analysis::Table;
+
+analysis::Estimate measured(double value, double error, double t_min, double t_max, int points,
+                            std::string rule) {
+  analysis::Estimate e;
+  e.value = value, e.error = error, e.t_min = t_min, e.t_max = t_max, e.points = points;
+  e.rule = std::move(rule);
+  return e;
+}
+
+struct SystemResult {
+  std::vector<Table> tables;
+  std::map<std::string, analysis::Estimate> estimates;
+};
+
+Table series_table(const std::string& name, const std::vector<double>& x, const std::string& x_name,
+                   const std::vector<std::pair<std::string, const analysis::CorrelationSeries*>>& series) {
+  Table t{name, {}, {}};
+  t.add_column(x_name, x);
+  for (const auto& [column, s] : series) {
+    t.add_column(column, s->mean);
+    t.add_column(column + "_err", s->se);
+  }
+  return t;
+}
+
+// Frames evenly spread over the trajectory for the structural averages.
+std::vector<std::size_t> structure_frames(std::size_t frames, uint64_t wanted) {
+  std::vector<std::size_t> picked;
+  const std::size_t m = std::min<std::size_t>(frames, wanted);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t f = m == 1 ? frames - 1 : k * (frames - 1) / (m - 1);
+    if (picked.empty() || f != picked.back()) picked.push_back(f);
+  }
+  return picked;
+}
+
+SystemResult analyse_system(const std::string& path, const cli::Config& config) {
+  const io::H5mdReader reader(path);
+  const std::size_t frames = reader.frames();
+  if (frames < 3) throw std::invalid_argument(path + ": needs at least 3 complete frames, has " + std::to_string(frames));
+  const std::size_t n = reader.size();
+  if (n != config.system.n_particles)
+    throw cli::ConfigError(path + " holds " + std::to_string(n) + " particles, the config says " +
+                           std::to_string(config.system.n_particles));
+  const std::vector<double>& times = reader.times();
+  const double sigma = 2.0 * config.system.radius;
+  const Box box(reader.box_edge(0));
+  const bool brownian = config.dynamics.mode == cli::DynamicsMode::brownian;
+  SystemResult out;
+
+  // Energies and pressure against time.
+  const auto e_tr = reader.observable("translational_kinetic_energy");
+  const auto e_rot = reader.observable("rotational_kinetic_energy");
+  Table energies{"energies", {}, {}};
+  energies.add_column("time", times);
+  energies.add_column("translational", e_tr);
+  energies.add_column("rotational", e_rot);
+  out.tables.push_back(energies);
+  std::vector<double> kT(frames, config.system.kT);
+  if (!brownian)
+    for (std::size_t f = 0; f < frames; ++f) kT[f] = 2.0 * e_tr[f] / 3.0;
+  const auto z = analysis::compressibility_factor(times, reader.observable("collision_virial"), kT,
+                                                  static_cast<double>(n));
+  out.estimates["compressibility_factor"] =
+      measured(z.mean, z.error, times.front(), times.back(), z.blocks, "collision virial, block average");
+
+  // Time correlations over the production schedule's origins.
+  analysis::LagOptions lags;
+  lags.origin_times = production_origins(config.produce, times.front());
+  const double k = config.analyse.fs_k_sigma / sigma;
+  analysis::CorrelationAccumulator correlations(times, {k}, lags);
+  for (std::size_t f = 0; f < frames; ++f)
+    correlations.add_frame(f, reader.unwrapped_positions(f), reader.orientations(f));
+  const auto c = correlations.results();
+  out.tables.push_back(series_table("dynamics", c.lag, "lag",
+                                    {{"msd", &c.msd}, {"alpha2", &c.alpha2}, {"p1", &c.p1},
+                                     {"p2", &c.p2}, {"fs", &c.fs.front()}}));
+  out.estimates["D_t_long"] = analysis::fit_long_time_diffusion(c);
+  analysis::Estimate dr = analysis::fit_rotational_diffusion(c);
+  if (brownian && std::isfinite(config.dynamics.dt_r)) {
+    // EDBD rotor decay rate 6 D_r (1 + x_r / 12), x_r = kT dt_r^2 / I (physics.md sec. 7).
+    const double inertia = config.system.inertia_factor * config.system.mass * config.system.radius * config.system.radius;
+    const double factor = 1.0 + config.system.kT * config.dynamics.dt_r * config.dynamics.dt_r / inertia / 12.0;
+    dr.value /= factor, dr.error /= factor;
+    analysis::ShortTimeFitOptions short_fit;
+    const double phase = std::remainder(times.front(), config.dynamics.dt_t);
+    short_fit.origins_at_redraws = std::abs(phase) < 1e-9 * config.dynamics.dt_t;
+    out.estimates["D_t_short"] = analysis::fit_short_time_diffusion(c, config.dynamics.dt_t, short_fit);
+  }
+  out.estimates["D_r"] = dr;
+
+  // Structure: g(r), S(k) and Q6 over evenly picked frames.
+  analysis::RdfAccumulator rdf(0.5 * box.edge * (1.0 - 1e-9), config.analyse.rdf_bin_sigma * sigma);
+  const auto grid = static_cast<int>(config.analyse.fft_grid);
+  const double k_limit = analysis::FftStructureFactor::valid_k_max(grid, box);
+  const double k_max = config.analyse.sk_max_sigma > 0.0 ? config.analyse.sk_max_sigma / sigma
+                                                         : k_limit * (1.0 - 1e-9);
+  if (!(k_max < k_limit))
+    throw cli::ConfigError("analyse.sk_max_sigma = " + cli::format_real(config.analyse.sk_max_sigma) +
+                           " is not below half the Nyquist wave number of the FFT grid (k sigma < " +
+                           cli::format_real(k_limit * sigma) +
+                           "); raise analyse.fft_grid");
+  analysis::FftOptions fft;
+  fft.grid = grid;
+  analysis::FftStructureFactor sk(k_max, 2.0 * pi / box.edge, fft);
+  double q6 = 0.0;
+  const auto picked = structure_frames(frames, config.analyse.structure_frames);
+  for (std::size_t f : picked) {
+    const auto r = reader.positions(f);
+    rdf.add_frame(r, box);
+    sk.add_frame(r, box);
+    q6 += analysis::bond_order_q6(r, box, config.equilibrate.q6_cutoff_sigma * sigma).global_q6 /
+          static_cast<double>(picked.size());
+  }
+  Table g{"rdf", {}, {}};
+  g.add_column("r", rdf.r());
+  g.add_column("g", rdf.g());
+  g.add_column("g_err", rdf.g_error());
+  out.tables.push_back(g);
+  const auto s = sk.result();
+  Table st{"structure_factor", {}, {}};
+  st.add_column("k", s.k_mean);
+  st.add_column("S", s.S);
+  st.add_column("S_err", s.S_error);
+  out.tables.push_back(st);
+  const auto contact = rdf.contact_value(sigma, 0.1 * sigma);
+  out.estimates["contact_value"] = measured(contact.value, contact.error, sigma, 1.1 * sigma,
+                                            contact.bins_used, "quadratic fit of g over [sigma, 1.1 sigma]");
+  out.estimates["q6"] = measured(q6, 0.0, times[picked.front()], times[picked.back()],
+                                 static_cast<int>(picked.size()), "frame average of the global Q6");
+  return out;
+}
+
+}  // namespace
+
+int analyse(const cli::Invocation& invocation, const std::vector<std::string>& trajectories) {
+  if (trajectories.empty()) throw cli::UsageError("give at least one trajectory with --input");
+  io::check_output_writable(invocation.output);
+  const cli::Config& config = invocation.config;
+  std::vector<SystemResult> systems;
+  for (const std::string& path : trajectories) {
+    invocation.log() << invocation.program << ": analysing " << path << "\n";
+    systems.push_back(analyse_system(path, config));
+  }
+  std::vector<Table> tables;
+  for (std::size_t t = 0; t < systems.front().tables.size(); ++t) {
+    std::vector<Table> per_system;
+    for (const auto& s : systems) per_system.push_back(s.tables[t]);
+    tables.push_back(analysis::ensemble_table(per_system));
+  }
+  std::map<std::string, io::ScalarResult> scalars;
+  for (const auto& [name, _] : systems.front().estimates) {
+    std::vector<analysis::Estimate> values;
+    for (const auto& s : systems) values.push_back(s.estimates.at(name));
+    const auto combined = analysis::combine_systems(values);
+    scalars[name] = {combined.mean, combined.error};
+  }
+  if (config.dynamics.mode == cli::DynamicsMode::brownian) {
+    // Normalised by the free EDBD values D_0 = kT dt_t / (2 m), D_r0 = kT dt_r / (2 I).
+    const double d0 = config.system.kT * config.dynamics.dt_t / (2.0 * config.system.mass);
+    scalars["D_t_long_over_D0"] = {scalars["D_t_long"].value / d0, scalars["D_t_long"].error / d0};
+    if (std::isfinite(config.dynamics.dt_r)) {
+      const double inertia = config.system.inertia_factor * config.system.mass * config.system.radius * config.system.radius;
+      const double dr0 = config.system.kT * config.dynamics.dt_r / (2.0 * inertia);
+      scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0};
+    }
+  }
+  io::write_results_file(invocation.output, tables, scalars, provenance(invocation));
+  const std::filesystem::path stem = std::filesystem::path(invocation.output).replace_extension();
+  for (const Table& t : tables) io::write_csv(stem.string() + "." + t.name + ".csv", t);
+  for (const auto& [name, s] : scalars) invocation.log() << "  " << name << " = " << s.value << " +- " << s.error << "\n";
+  invocation.log() << invocation.program << ": wrote " << invocation.output << " and "
+                   << stem.string() << ".*.csv (" << systems.size() << " system(s))\n";
+  return 0;
+}
+
+}  // namespace edbd::pipeline

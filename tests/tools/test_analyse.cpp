@@ -1,0 +1,81 @@
+// edbd-analyse on real trajectories: ensemble mode, outputs, free values of D_t and D_r, errors.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include "io/hdf5.hpp"
+#include "tool_runner.hpp"
+
+using namespace tools_test;
+
+namespace {
+
+// Smooth Brownian spheres at low density: D_r is exactly the free value kT dt_r / (2 I) (nothing
+// couples rotation to smooth collisions), and Z is close to Carnahan-Starling.
+std::vector<std::string> config_args() {
+  return sets({"system.n_particles=256", "system.packing_fraction=0.1", "system.radius=0.8",
+               "system.mass=1.7", "system.kT=0.65", "dynamics.dt_t=0.02", "dynamics.dt_r=0.006",
+               "equilibrate.max_time=200", "equilibrate.check_interval=20", "produce.duration=60",
+               "produce.observable_interval=1", "run.progress_interval_s=100"});
+}
+
+double scalar(const fs::path& results, const std::string& name) {
+  const auto file = edbd::io::H5File::open(results);
+  return file.read_attribute<double>("/scalars/" + name, "value");
+}
+
+}  // namespace
+
+TEST_CASE("edbd-analyse combines independent trajectories and recovers the free D_r", "[tools][analyse]") {
+  TempDir work("analyse");
+  const fs::path dir = work.path();
+  std::vector<std::string> trajectories;
+  for (const std::string seed : {"11", "12"}) {
+    const fs::path a = dir / ("init" + seed + ".h5"), b = dir / ("eq" + seed + ".h5"),
+                   t = dir / ("traj" + seed + ".h5md");
+    const auto args = cat(config_args(), {"--seed", seed});
+    REQUIRE(run(init_program, cat(args, {"--output", a.string()}), dir).status == 0);
+    REQUIRE(run(equilibrate_program, cat(args, {"--input", a.string(), "--output", b.string()}), dir).status == 0);
+    REQUIRE(run(produce_program, cat(args, {"--input", b.string(), "--output", t.string()}), dir).status == 0);
+    trajectories.push_back(t.string());
+  }
+  const fs::path results = dir / "results.h5";
+  const Result r = run(analyse_program,
+                       cat(config_args(), {"--input", trajectories[0], trajectories[1], "--output", results.string()}), dir);
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  for (const char* table : {"energies", "dynamics", "rdf", "structure_factor"})
+    CHECK(fs::exists(dir / (std::string("results.") + table + ".csv")));
+  std::ifstream csv(dir / "results.dynamics.csv");
+  std::string header;
+  std::getline(csv, header);
+  CHECK(header.rfind("lag,msd,msd_se,msd_err,", 0) == 0);  // ensemble mean, its SE, fit-level error
+  // D_r of smooth spheres is the free EDBD value; the fit divides out the 1 + x_r/12 rate factor.
+  const double inertia = 0.4 * 1.7 * 0.8 * 0.8;
+  const double dr0 = 0.65 * 0.006 / (2.0 * inertia);
+  const double dr = scalar(results, "D_r"), dr_err = edbd::io::H5File::open(results).read_attribute<double>("/scalars/D_r", "error");
+  INFO("D_r = " << dr << " +- " << dr_err << ", free value " << dr0);
+  CHECK(std::abs(dr - dr0) < 3.0 * dr_err + 0.02 * dr0);
+  CHECK(scalar(results, "D_r_over_Dr0") == Approx(dr / dr0));
+  // Short-time translational diffusion of Brownian hard spheres without hydrodynamics is the
+  // free value D_0 = kT dt_t / (2 m); the run (60 time units < sigma^2 / D_0) does not reach
+  // the long-time regime, whose D cannot exceed it.
+  const auto file = edbd::io::H5File::open(results);
+  const double d0 = 0.65 * 0.02 / (2.0 * 1.7);
+  const double ds = scalar(results, "D_t_short"), ds_err = file.read_attribute<double>("/scalars/D_t_short", "error");
+  const double dl = scalar(results, "D_t_long"), dl_err = file.read_attribute<double>("/scalars/D_t_long", "error");
+  INFO("D_s = " << ds << " +- " << ds_err << ", D_long = " << dl << " +- " << dl_err << ", D_0 = " << d0);
+  CHECK(std::abs(ds - d0) < 3.0 * ds_err + 0.02 * d0);
+  CHECK(dl < d0 + 3.0 * dl_err);
+  CHECK(scalar(results, "D_t_long_over_D0") == Approx(dl / d0));
+}
+
+TEST_CASE("edbd-analyse rejects a corrupt trajectory with one clear error and no output", "[tools][analyse][errors]") {
+  TempDir work("analyse-bad");
+  const fs::path bad = work.path() / "bad.h5md", out = work.path() / "results.h5";
+  write_text(bad, "not an HDF5 file at all");
+  const Result r = run(analyse_program, cat(config_args(), {"--input", bad.string(), "--output", out.string()}), work.path());
+  check_one_error_line(r, "edbd-analyse");
+  CHECK_FALSE(fs::exists(out));
+}
