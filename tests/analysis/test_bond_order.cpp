@@ -5,26 +5,15 @@
 
 #include "analysis/bond_order.hpp"
 #include "analysis/displacements.hpp"
+#include "support/systems.hpp"
 
 using namespace edbd;
-
-namespace {
-std::vector<Vec3> fcc(int cells, double lattice) {
-  static const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  std::vector<Vec3> r;
-  for (int z = 0; z < cells; ++z)
-    for (int y = 0; y < cells; ++y)
-      for (int x = 0; x < cells; ++x)
-        for (const auto& b : basis) r.emplace_back(lattice * Vec3(x + b[0], y + b[1], z + b[2]));
-  return r;
-}
-}  // namespace
 
 TEST_CASE("analysis: Q6 of perfect FCC and simple cubic lattices", "[analysis]") {
   // Exact Q6 of the 12-neighbour FCC shell: 0.574524 (Steinhardt et al. 1983, table I);
   // 6-neighbour simple cubic: 0.353553 (= sqrt(1/8)).
   const double lattice = 1.7;
-  const auto r = fcc(5, lattice);
+  const auto r = test_support::fcc_sites(5, lattice);
   const double nn = lattice / std::sqrt(2.0);
   const auto q = analysis::bond_order_q6(r, Box(5 * lattice), 1.2 * nn);
   CHECK(q.global_q6 == Approx(0.574524).epsilon(1e-5));

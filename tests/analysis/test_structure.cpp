@@ -20,15 +20,6 @@ using namespace edbd;
 
 namespace {
 
-std::vector<Vec3> fcc(int cells, double lattice) {
-  static const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  std::vector<Vec3> r;
-  for (int z = 0; z < cells; ++z)
-    for (int y = 0; y < cells; ++y)
-      for (int x = 0; x < cells; ++x)
-        for (const auto& b : basis) r.emplace_back(lattice * Vec3(x + b[0], y + b[1], z + b[2]));
-  return r;
-}
 
 // All integer vectors with 0 < |n| < n_bound in the half space (n and -n give the same S).
 std::vector<std::array<int, 3>> half_space_vectors(int n_bound) {
@@ -107,7 +98,7 @@ TEST_CASE("analysis: g(r) of a perfect FCC lattice: shell distances and coordina
   // shell falls into exactly one bin and every other bin is exactly empty.
   const double a0 = 1.9;
   const int cells = 5;
-  const auto r = fcc(cells, a0);
+  const auto r = test_support::fcc_sites(cells, a0);
   const Box box(cells * a0);
   const double d = a0 / std::sqrt(2.0);
   const double w = d / 47.3;
@@ -154,7 +145,7 @@ TEST_CASE("analysis: S(k) of a perfect FCC lattice: Bragg peaks S = N, zero else
   // lattice sum vanishes (S = 0 to rounding, ~ N eps^2 ~ 1e-29 here: bound 1e-16).
   const double a0 = 1.9;
   const int c = 5;
-  const auto r = fcc(c, a0);
+  const auto r = test_support::fcc_sites(c, a0);
   const Box box(c * a0);
   const double N = static_cast<double>(r.size());
   const auto vectors = half_space_vectors(16);  // |n| < 16: (111), (200), (220) families

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 #include "core/collision_rules.hpp"
 #include "core/initial_state.hpp"
@@ -15,6 +16,17 @@
 #include "theory/hard_sphere_theory.hpp"
 
 namespace edbd::test_support {
+
+// Sites of a perfect FCC lattice of cells^3 cubic cells of side `lattice` (no displacement).
+inline std::vector<Vec3> fcc_sites(int cells, double lattice) {
+  static const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  std::vector<Vec3> r;
+  for (int z = 0; z < cells; ++z)
+    for (int y = 0; y < cells; ++y)
+      for (int x = 0; x < cells; ++x)
+        for (const auto& b : basis) r.emplace_back(lattice * Vec3(x + b[0], y + b[1], z + b[2]));
+  return r;
+}
 
 struct Species {
   double radius, mass, k;
