@@ -407,13 +407,4 @@ class RandomStream {
                     {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)});
 }
 
-// The index-th uniform_closed_open() value of a fresh (seed, stream, substream), in [0,1).
-[[nodiscard]] constexpr double uniform_closed_open_at(std::uint64_t seed, std::uint64_t stream,
-                                                      std::uint64_t substream, std::uint64_t index) noexcept {
-  const auto w = random_block(seed, stream, substream, static_cast<std::uint32_t>(index >> 1));
-  const std::uint64_t x = (index & 1) ? (w[2] | static_cast<std::uint64_t>(w[3]) << 32)
-                                      : (w[0] | static_cast<std::uint64_t>(w[1]) << 32);
-  return u64_to_closed_open(x);
-}
-
 }  // namespace edbd
