@@ -10,12 +10,17 @@
 #include "io/h5md.hpp"
 #include "io/tables.hpp"
 #include "pipeline/stages.hpp"
+#include "theory/free_brownian.hpp"
 
 namespace edbd::pipeline {
 
 namespace {
 
 using analysis::Table;
+
+double moment_of_inertia(const cli::Config& c) {
+  return c.system.inertia_factor * c.system.mass * c.system.radius * c.system.radius;  // I = k m a^2
+}
 
 analysis::Estimate measured(double value, double error, double t_min, double t_max, int points,
                             std::string rule) {
@@ -96,9 +101,10 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
   out.estimates["D_t_long"] = analysis::fit_long_time_diffusion(c);
   analysis::Estimate dr = analysis::fit_rotational_diffusion(c);
   if (brownian && std::isfinite(config.dynamics.dt_r)) {
-    // EDBD rotor decay rate 6 D_r (1 + x_r / 12), x_r = kT dt_r^2 / I (physics.md sec. 7).
-    const double inertia = config.system.inertia_factor * config.system.mass * config.system.radius * config.system.radius;
-    const double factor = 1.0 + config.system.kT * config.dynamics.dt_r * config.dynamics.dt_r / inertia / 12.0;
+    // The EDBD rotor's P2 decays at 6 D_r (1 + x_r / 12), x_r = kT dt_r^2 / I (physics.md sec. 7).
+    const double kT = config.system.kT, dt_r = config.dynamics.dt_r, inertia = moment_of_inertia(config);
+    const double factor = theory::brownian_rotor_long_time_rate(2, kT, inertia, dt_r) /
+                          (6.0 * theory::edbd_rotational_diffusion(kT, inertia, dt_r));
     dr.value /= factor, dr.error /= factor;
     analysis::ShortTimeFitOptions short_fit;
     const double phase = std::remainder(times.front(), config.dynamics.dt_t);
@@ -175,11 +181,10 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
   }
   if (config.dynamics.mode == cli::DynamicsMode::brownian) {
     // Normalised by the free EDBD values D_0 = kT dt_t / (2 m), D_r0 = kT dt_r / (2 I).
-    const double d0 = config.system.kT * config.dynamics.dt_t / (2.0 * config.system.mass);
+    const double d0 = theory::edbd_translational_diffusion(config.system.kT, config.system.mass, config.dynamics.dt_t);
     scalars["D_t_long_over_D0"] = {scalars["D_t_long"].value / d0, scalars["D_t_long"].error / d0};
     if (std::isfinite(config.dynamics.dt_r)) {
-      const double inertia = config.system.inertia_factor * config.system.mass * config.system.radius * config.system.radius;
-      const double dr0 = config.system.kT * config.dynamics.dt_r / (2.0 * inertia);
+      const double dr0 = theory::edbd_rotational_diffusion(config.system.kT, moment_of_inertia(config), config.dynamics.dt_r);
       scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0};
     }
   }
