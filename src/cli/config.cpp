@@ -202,19 +202,27 @@ std::string subject(const ParameterInfo& info) {
   return info.symbol.empty() ? std::string("value") : info.symbol;
 }
 
+// The description common to every kind of parameter.
+ParameterInfo describe(const char* section, const char* key, ParameterType type, const char* type_name,
+                       const char* unit, const char* symbol, std::string range, std::string doc) {
+  ParameterInfo info;
+  info.section = section;
+  info.key = key;
+  info.name = std::string(section) + "." + key;
+  info.type = type;
+  info.type_name = type_name;
+  info.unit = unit;
+  info.symbol = symbol;
+  info.range = std::move(range);
+  info.doc = std::move(doc);
+  return info;
+}
+
 template <class S>
 Param real_param(const char* section, S Config::*sp, const char* key, double S::*fp,
                  RealRange range, const char* unit, const char* symbol, std::string doc) {
   Param p;
-  p.info.section = section;
-  p.info.key = key;
-  p.info.name = std::string(section) + "." + key;
-  p.info.type = ParameterType::real;
-  p.info.type_name = "real";
-  p.info.unit = unit;
-  p.info.symbol = symbol;
-  p.info.range = range.text();
-  p.info.doc = std::move(doc);
+  p.info = describe(section, key, ParameterType::real, "real", unit, symbol, range.text(), std::move(doc));
   const std::string what = subject(p.info);
   auto check_value = [range, what](double v) {
     if (!range.contains(v))
@@ -234,15 +242,7 @@ template <class S>
 Param int_param(const char* section, S Config::*sp, const char* key, uint64_t S::*fp,
                 IntRange range, const char* unit, const char* symbol, std::string doc) {
   Param p;
-  p.info.section = section;
-  p.info.key = key;
-  p.info.name = std::string(section) + "." + key;
-  p.info.type = ParameterType::integer;
-  p.info.type_name = "integer";
-  p.info.unit = unit;
-  p.info.symbol = symbol;
-  p.info.range = range.text();
-  p.info.doc = std::move(doc);
+  p.info = describe(section, key, ParameterType::integer, "integer", unit, symbol, range.text(), std::move(doc));
   const std::string what = subject(p.info);
   auto check_value = [range, what](uint64_t v) {
     if (v < range.lo || v > range.hi)
@@ -264,16 +264,11 @@ using ChoiceTable = std::vector<std::pair<std::string, E>>;
 template <class S, class E>
 Param choice_param(const char* section, S Config::*sp, const char* key, E S::*fp,
                    ChoiceTable<E> table, std::string what, std::string doc) {
+  std::vector<std::string> choices;
+  for (const auto& [name, value] : table) choices.push_back(name);
   Param p;
-  p.info.section = section;
-  p.info.key = key;
-  p.info.name = std::string(section) + "." + key;
-  p.info.type = ParameterType::choice;
-  p.info.type_name = "choice";
-  p.info.unit = "name";
-  for (const auto& [name, value] : table) p.info.choices.push_back(name);
-  p.info.range = join(p.info.choices, " | ");
-  p.info.doc = std::move(doc);
+  p.info = describe(section, key, ParameterType::choice, "choice", "name", "", join(choices, " | "), std::move(doc));
+  p.info.choices = choices;
   const std::vector<std::string> names = p.info.choices;
   p.get = [sp, fp, table](const Config& c) {
     for (const auto& [name, value] : table)
