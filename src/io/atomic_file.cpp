@@ -35,6 +35,7 @@ void check_output_writable(const std::filesystem::path& final_path) {
     throw IoError(name + ": cannot write: " + dir.string() + " is not a directory");
   if (std::filesystem::is_directory(final_path, ec))
     throw IoError(name + ": cannot write: a directory of that name exists");
+  remove_stale_temporaries(final_path);
   const std::filesystem::path probe = sibling(final_path, ".probe-" + std::to_string(::getpid()));
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) {
@@ -48,16 +49,19 @@ void check_output_writable(const std::filesystem::path& final_path) {
 }
 
 void remove_stale_temporaries(const std::filesystem::path& final_path) {
-  const std::string prefix = final_path.filename().string() + ".tmp-";
+  const std::string base = final_path.filename().string();
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(directory_of(final_path), ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const std::string pid_text = name.substr(prefix.size());
-    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
-    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
-    if (pid == ::getpid() || (::kill(pid, 0) != 0 && errno == ESRCH))
-      std::filesystem::remove(entry.path(), ec);  // its writer is dead (killed mid-write)
+    for (const std::string suffix : {".tmp-", ".probe-"}) {  // temporaries and writability probes
+      const std::string prefix = base + suffix;
+      if (name.rfind(prefix, 0) != 0) continue;
+      const std::string pid_text = name.substr(prefix.size());
+      if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+      const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+      if (pid == ::getpid() || (::kill(pid, 0) != 0 && errno == ESRCH))
+        std::filesystem::remove(entry.path(), ec);  // its writer is dead (killed mid-write)
+    }
   }
 }
 

@@ -14,7 +14,8 @@ namespace edbd::io {
 // `final_path` is not itself a directory. Cheap; call it at program start before any work.
 void check_output_writable(const std::filesystem::path& final_path);
 
-// Removes "<final>.tmp-<pid>" files left by writers that died (killed mid-write).
+// Removes "<final>.tmp-<pid>" and "<final>.probe-<pid>" files left by writers that died
+// (killed mid-write); check_output_writable does this before probing.
 void remove_stale_temporaries(const std::filesystem::path& final_path);
 
 class AtomicOutputFile {
