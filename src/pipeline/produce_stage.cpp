@@ -48,10 +48,11 @@ struct FrameData {
 
 }  // namespace
 
-int produce(const cli::Invocation& invocation) {
+int produce(const cli::Invocation& invocation, double stop_after) {
   const cli::Config& config = invocation.config;
   const std::filesystem::path output = invocation.output;
   const std::filesystem::path partial = output.string() + ".partial";
+  if (!(stop_after > 0.0)) throw cli::UsageError("--stop-after must be > 0");
   io::check_output_writable(output);
   Checkpointer checkpointer(checkpoint_path(output), config.run.checkpoint_interval_s);
   if (invocation.resume && std::filesystem::exists(output) && !std::filesystem::exists(partial)) {
@@ -95,6 +96,14 @@ int produce(const cli::Invocation& invocation) {
                        {});
   };
   for (; frame < times.size(); ++frame) {
+    if (times[frame] - t_start > stop_after) {
+      // End of this segment: the checkpoint holds everything the next --resume needs.
+      writer->close();
+      save_checkpoint();
+      invocation.log() << invocation.program << ": stopped at production time " << sim.time() - t_start
+                       << " of " << config.produce.duration << " (--stop-after); continue with --resume\n";
+      return 0;
+    }
     run_chunked(sim, times[frame], [&] {
       progress.update(sim.time() - t_start, sim.counters().collisions);
       if (checkpointer.due()) save_checkpoint();

@@ -2,6 +2,7 @@
 // The stages of the research pipeline over the engine, the I/O layer and the analysis library.
 // The programs in src/tools are thin mains around these functions (parse, call, write, report).
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -57,7 +58,10 @@ int equilibrate(const cli::Invocation& invocation);
 
 // Stage 3: production run writing an H5MD trajectory on log-spaced frames from several time
 // origins, with energies and pressure. Returns the exit status.
-int produce(const cli::Invocation& invocation);
+// stop_after: production time after which the run writes its checkpoint and exits with status 0
+// (a segment for a batch job's wall-time limit); --resume continues it, and the trajectory is
+// bitwise that of an uninterrupted run. Infinity = run to the end.
+int produce(const cli::Invocation& invocation, double stop_after = std::numeric_limits<double>::infinity());
 
 // Stage 4: analysis of one or several trajectories of the same state point (ensemble mode):
 // energies, MSD, <P1>, <P2>, F_s, alpha_2, g(r), S(k), pressure, Q6 and the fitted D_t, D_r;

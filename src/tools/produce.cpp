@@ -1,7 +1,11 @@
 // edbd-produce: the production run, writing an H5MD trajectory.
+#include <CLI/CLI.hpp>
+#include <limits>
+
 #include "pipeline/stages.hpp"
 
 int main(int argc, char** argv) {
+  double stop_after = std::numeric_limits<double>::infinity();
   const edbd::cli::ProgramSpec spec{
       .name = "produce",
       .summary = "Production run (Brownian or Newtonian, any collision rule) writing an H5MD "
@@ -9,6 +13,13 @@ int main(int argc, char** argv) {
       .input = "equilibrated state file to start from",
       .output = "H5MD trajectory to write",
       .resume = true,
-      .extra_options = {}};
-  return edbd::cli::run_program(argc, argv, spec, edbd::pipeline::produce);
+      .extra_options = [&](CLI::App& app) {
+        app.add_option("--stop-after", stop_after,
+                       "Production time T (time units): write the checkpoint after the last frame at or "
+                       "before T and exit 0; --resume continues (segments of a batch job; the result is "
+                       "bitwise that of one uninterrupted run)");
+      }};
+  return edbd::cli::run_program(argc, argv, spec, [&](const edbd::cli::Invocation& inv) {
+    return edbd::pipeline::produce(inv, stop_after);
+  });
 }

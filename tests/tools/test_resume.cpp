@@ -242,3 +242,38 @@ TEST_CASE("resuming (--resume) with another config or seed than the checkpoint i
     CHECK(read_text(checkpoint_of(t)) == ckpt_bytes);
   }
 }
+
+TEST_CASE("edbd-produce in --stop-after segments gives the uninterrupted trajectory bitwise",
+          "[tools][resume][produce][segments]") {
+  TempDir work("segments-produce");
+  const fs::path a = work / "a.h5", b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "seg.h5md";
+  REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
+  REQUIRE(run(equilibrate_program, stage_args(a, b), work.path()).status == 0);
+  REQUIRE(run(produce_program, stage_args(b, ref_out), work.path()).status == 0);
+  // Three segments of a 150-long production: to 40, to 100 (resumed), then to the end (resumed).
+  for (const char* stop : {"40", "100"}) {
+    std::vector<std::string> args = stage_args(b, out);
+    if (std::string(stop) == "100") args.push_back("--resume");
+    args.insert(args.end(), {"--stop-after", stop});
+    const Result r = run(produce_program, args, work.path());
+    INFO("segment to " << stop << ": " << describe(r));
+    REQUIRE(r.status == 0);
+    CHECK(r.err.empty());
+    CHECK_FALSE(fs::exists(out));  // not complete yet
+    const edbd::io::StateFile c = edbd::io::read_state_file(checkpoint_of(out));
+    CHECK(c.time - c.observables.at("start_time") <= std::stod(stop));
+  }
+  std::vector<std::string> args = stage_args(b, out);
+  args.push_back("--resume");
+  REQUIRE(run(produce_program, args, work.path()).status == 0);
+  check_same_trajectory(ref_out, out);
+  CHECK_FALSE(fs::exists(checkpoint_of(out)));
+  CHECK_FALSE(fs::exists(out.string() + ".partial"));
+  // A non-positive segment end is a usage error that writes nothing.
+  std::vector<std::string> bad = stage_args(b, work / "bad.h5md");
+  bad.insert(bad.end(), {"--stop-after", "0"});
+  const Result r = run(produce_program, bad, work.path());
+  CHECK(r.status == 2);
+  check_one_error_line(r, "edbd-produce");
+  CHECK_FALSE(fs::exists(work / "bad.h5md.partial"));
+}
