@@ -36,7 +36,14 @@ if(tools_tests AND TARGET edbd-init AND TARGET edbd-equilibrate AND TARGET edbd-
     EDBD_INIT_PROGRAM="$<TARGET_FILE:edbd-init>"
     EDBD_EQUILIBRATE_PROGRAM="$<TARGET_FILE:edbd-equilibrate>"
     EDBD_PRODUCE_PROGRAM="$<TARGET_FILE:edbd-produce>"
-    EDBD_ANALYSE_PROGRAM="$<TARGET_FILE:edbd-analyse>")
-  add_dependencies(test_tools edbd-init edbd-equilibrate edbd-produce edbd-analyse)
+    EDBD_ANALYSE_PROGRAM="$<TARGET_FILE:edbd-analyse>"
+    EDBD_THEORY_PROGRAM="$<TARGET_FILE:edbd-theory>")
+  add_dependencies(test_tools edbd-init edbd-equilibrate edbd-produce edbd-analyse edbd-theory)
   catch_discover_tests(test_tools TEST_PREFIX "tools: " PROPERTIES TIMEOUT 300)
 endif()
+
+# Reference data (analysis/reference/*.yaml): schema, loader and checker; Debian's python3 as for
+# the MDAnalysis test above (it has PyYAML and jsonschema).
+add_test(NAME "reference: schema and loader"
+         COMMAND /usr/bin/python3 -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/analysis/tests -v)
+set_tests_properties("reference: schema and loader" PROPERTIES TIMEOUT 300)
