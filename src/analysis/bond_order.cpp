@@ -26,22 +26,38 @@ void spherical_harmonics_6(const Vec3& d, Complex (&y)[2 * l + 1]) {
   }
 }
 
+// Calls visit(i, j), i < j, for every pair that may lie within cutoff: through a cell list, or
+// over all pairs when the box is too small for one (fewer than 4 cells of the cutoff per side).
+template <class Visit>
+void for_each_pair_candidate(const std::vector<Vec3>& positions, const Box& box, double cutoff, Visit visit) {
+  const auto n = static_cast<uint32_t>(positions.size());
+  if (box.edge < 4.0 * cutoff) {
+    for (uint32_t i = 0; i < n; ++i)
+      for (uint32_t j = i + 1; j < n; ++j) visit(i, j);
+    return;
+  }
+  CellList cells(box, cutoff, n);
+  for (uint32_t i = 0; i < n; ++i) cells.insert(i, cells.cell_at(box.wrap(positions[i])));
+  for (uint32_t i = 0; i < n; ++i)
+    cells.for_each_neighbour(cells.cell_of(i), [&](uint32_t j, const Vec3&) {
+      if (j > i) visit(i, j);
+    });
+}
+
 }  // namespace
 
 BondOrder bond_order_q6(const std::vector<Vec3>& positions, const Box& box, double cutoff,
                         int min_solid_bonds) {
   const std::size_t n = positions.size();
   if (!(cutoff > 0.0)) throw std::invalid_argument("bond cutoff must be positive");
-  CellList cells(box, cutoff, n);
-  for (uint32_t i = 0; i < n; ++i) cells.insert(i, cells.cell_at(box.wrap(positions[i])));
+  if (!(2.0 * cutoff < box.edge))
+    throw std::invalid_argument("bond cutoff must be below half the box edge (minimum image)");
   std::vector<std::array<Complex, 2 * l + 1>> q(n);  // sum over bonds of Y_6m
   std::vector<int> bonds(n, 0);
   std::vector<std::vector<uint32_t>> neighbours(n);
   std::array<Complex, 2 * l + 1> total{};
   long total_bonds = 0;
-  for (uint32_t i = 0; i < n; ++i)
-    cells.for_each_neighbour(cells.cell_of(i), [&](uint32_t j, const Vec3&) {
-      if (j <= i) return;
+  for_each_pair_candidate(positions, box, cutoff, [&](uint32_t i, uint32_t j) {
       const Vec3 d = box.minimum_image(positions[i] - positions[j]);
       if (d.squaredNorm() >= cutoff * cutoff) return;
       Complex y[2 * l + 1];
@@ -56,7 +72,7 @@ BondOrder bond_order_q6(const std::vector<Vec3>& positions, const Box& box, doub
       total_bonds += 2;
       neighbours[i].push_back(j);
       neighbours[j].push_back(i);
-    });
+  });
   BondOrder result;
   result.local_q6.assign(n, 0.0);
   const double norm = 4.0 * pi / (2 * l + 1);

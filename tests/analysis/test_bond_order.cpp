@@ -27,6 +27,18 @@ TEST_CASE("analysis: Q6 of perfect FCC and simple cubic lattices", "[analysis]")
   CHECK(qs.global_q6 == Approx(std::sqrt(1.0 / 8.0)).epsilon(1e-9));
 }
 
+TEST_CASE("analysis: Q6 in a box too small for a cell list of the cutoff (all pairs)", "[analysis]") {
+  // 108 FCC sites in a box of 3 lattice constants: L = 3.54 cutoffs, below the 4 a cell list needs.
+  const double lattice = 1.7;
+  const auto r = test_support::fcc_sites(3, lattice);
+  const double cutoff = 1.2 * lattice / std::sqrt(2.0);
+  REQUIRE(3 * lattice < 4.0 * cutoff);
+  const auto q = analysis::bond_order_q6(r, Box(3 * lattice), cutoff);
+  CHECK(q.global_q6 == Approx(0.574524).epsilon(1e-5));
+  CHECK(q.solid_fraction == 1.0);
+  CHECK_THROWS(analysis::bond_order_q6(r, Box(3 * lattice), 0.51 * 3 * lattice));
+}
+
 TEST_CASE("analysis: Q6 of a random gas is small and finds no solid", "[analysis]") {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 20.0);
