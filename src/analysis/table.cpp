@@ -1,14 +1,30 @@
 #include "analysis/table.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace edbd::analysis {
+
+namespace {
+
+// Same abscissa up to rounding (1e-9 of its largest magnitude): times since the start of
+// production of systems that started at different absolute times differ in the last bits.
+bool same_abscissa(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  double scale = 0.0;
+  for (const double x : a) scale = std::max(scale, std::abs(x));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!(std::abs(a[i] - b[i]) <= 1e-9 * scale)) return false;
+  return true;
+}
+
+}  // namespace
 
 Table ensemble_table(const std::vector<Table>& systems) {
   if (systems.empty()) throw std::invalid_argument("ensemble of no systems");
   const Table& first = systems.front();
   for (const Table& t : systems)
-    if (t.columns != first.columns || t.values.front() != first.values.front())
+    if (t.columns != first.columns || !same_abscissa(t.values.front(), first.values.front()))
       throw std::invalid_argument("table " + first.name +
                                   ": systems differ in columns or abscissa (not the same state point and schedule?)");
   Table out;

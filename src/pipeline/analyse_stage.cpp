@@ -71,11 +71,14 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
   const bool brownian = config.dynamics.mode == cli::DynamicsMode::brownian;
   SystemResult out;
 
-  // Energies and pressure against time.
+  // Energies against the time since the start of production (systems of an ensemble start
+  // production at different equilibration times).
   const auto e_tr = reader.observable("translational_kinetic_energy");
   const auto e_rot = reader.observable("rotational_kinetic_energy");
+  std::vector<double> elapsed(times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) elapsed[i] = times[i] - times.front();
   Table energies{"energies", {}, {}};
-  energies.add_column("time", times);
+  energies.add_column("time", elapsed);
   energies.add_column("translational", e_tr);
   energies.add_column("rotational", e_rot);
   out.tables.push_back(energies);

@@ -28,6 +28,13 @@ TEST_CASE("analysis: ensemble table gives mean and standard error across systems
   Table other{"msd", {}, {}};
   other.add_column("lag", {1, 3}), other.add_column("msd", {1.0, 4.0});
   CHECK_THROWS_WITH(ensemble_table({a, other}), Catch::Contains("abscissa"));
+  // Rounding of times since the start of production (1e-15 relative) is the same abscissa; 1e-6 is not.
+  Table exact{"msd", {}, {}}, rounded{"msd", {}, {}}, shifted{"msd", {}, {}};
+  exact.add_column("lag", {1.0, 2.0}), exact.add_column("msd", {2.0, 5.0});
+  rounded.add_column("lag", {1.0 + 4e-16, 2.0 - 4e-16}), rounded.add_column("msd", {1.0, 4.0});
+  shifted.add_column("lag", {1.0, 2.0 + 2e-6}), shifted.add_column("msd", {1.0, 4.0});
+  CHECK(ensemble_table({exact, rounded}).column("msd")[1] == Approx(4.5));
+  CHECK_THROWS_WITH(ensemble_table({exact, shifted}), Catch::Contains("abscissa"));
 }
 
 TEST_CASE("analysis: compressibility factor from a cumulative virial", "[analysis]") {
