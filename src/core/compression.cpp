@@ -33,15 +33,20 @@ CompressionResult compress(ParticleState& s, const Box& box, double phi_target,
     sim.run_until(sim.time() * (1.0 + 0.5 / options.collisions_per_particle));
     const double closest = sim.min_separation_ratio();  // >= 1
     const double wanted = std::cbrt(phi_target / phi);
-    const double shrink = std::min(wanted, 1.0 + options.gap_fraction * (closest - 1.0));
-    result.box = Box(result.box.edge / shrink);
+    double shrink = std::min(wanted, 1.0 + options.gap_fraction * (closest - 1.0));
+    const bool last = shrink == wanted;
+    // The last shrink lands on the box of the target exactly (the same edge as any other start
+    // at this phi, bit for bit), not on the rounded product of the shrinks.
+    const Box next = last ? box_for_packing_fraction(volume, phi_target) : Box(result.box.edge / shrink);
+    if (last) shrink = result.box.edge / next.edge;
+    result.box = next;
     for (uint32_t i = 0; i < s.size(); ++i) {
       s.position[i] = result.box.wrap(sim.position(i) / shrink);
       s.velocity[i] = sim.velocity(i);
       s.local_time[i] = 0.0;
       s.image[i] = {0, 0, 0};
     }
-    phi = shrink == wanted ? phi_target : volume / result.box.volume();
+    phi = last ? phi_target : volume / result.box.volume();
   }
   return result;
 }

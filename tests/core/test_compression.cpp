@@ -16,6 +16,9 @@ TEST_CASE("compression: reaches freezing and glassy packing fractions without ov
     const CompressionResult r = compress(s, start, target);
     INFO("target " << target << " reached in " << r.steps << " steps");
     CHECK(sphere_volume(s) / r.box.volume() == Approx(target).epsilon(1e-12));
+    // The box is exactly the one of the target (as for any start at this phi): the systems of an
+    // ensemble then share their wave vectors bit for bit.
+    CHECK(r.box.edge == box_for_packing_fraction(sphere_volume(s), target).edge);
     Simulation sim(s, r.box, SimulationOptions{});  // throws on overlap
     CHECK(sim.min_separation_ratio() >= 1.0 - 1e-9);
     CHECK(r.steps > 1);
