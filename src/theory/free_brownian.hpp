@@ -67,6 +67,15 @@ inline double free_msd_phase_averaged(double t, double kT, double mass, double d
   return 6.0 * edbd_translational_diffusion(kT, mass, dt) * (t - dt / 3.0);
 }
 
+// Free Newtonian particle (no redraws, the limit dt -> infinity of both forms above): ballistic MSD
+// <|v t|^2> = 3 (kT/m) t^2 (Maxwellian velocity, physics.md s6/s7).
+inline double free_msd_ballistic(double t, double kT, double mass) {
+  detail_fb::require_positive(kT, "theory: kT must be > 0");
+  detail_fb::require_positive(mass, "theory: mass must be > 0");
+  if (!(t >= 0.0)) throw std::invalid_argument("theory: time must be >= 0");
+  return 3.0 * (kT / mass) * t * t;
+}
+
 // Self-intermediate scattering function of the free (Gaussian) particle F_s(k,t) = exp(-k^2 MSD/6)
 // (physics.md s7); pass either MSD form.
 inline double free_self_intermediate_scattering(double k, double msd) { return std::exp(-k * k * msd / 6.0); }

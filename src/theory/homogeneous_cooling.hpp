@@ -95,27 +95,31 @@ struct CoolingState {
   double t, T_tr, T_rot;
 };
 
-// Fixed-step classical RK4. Returns the state at each requested time (non-decreasing, >= 0; the
-// integration starts at t = 0 from (T_tr0, T_rot0)). Each gap between requested times is cut into
-// ceil(gap/max_step) equal steps, so every step is <= max_step.
-inline std::vector<CoolingState> integrate_cooling(const CoolingCoefficients& c, double T_tr0, double T_rot0,
-                                                   const std::vector<double>& times, double max_step) {
-  if (!(max_step > 0.0)) throw std::invalid_argument("theory: max_step must be > 0");
+// Classical RK4 of a two-temperature ODE {dT_tr/dt, dT_rot/dt} = rhs(T_tr, T_rot) (any right-hand
+// side: the closed-form cooling ODE below, or a tabulated one such as analysis/kinetic_cooling.hpp).
+// Returns the state at each requested time (non-decreasing, >= 0; the integration starts at t = 0
+// from (T_tr0, T_rot0)). Each gap between requested times is cut into ceil(gap/h_max) equal steps,
+// h_max = max_step(T_tr, T_rot) evaluated once at the start of the gap (> 0; infinity = no step, for
+// a right-hand side that vanishes there), so every step is <= that h_max.
+template <class Rhs, class MaxStep>
+std::vector<CoolingState> integrate_two_temperatures(Rhs&& rhs, double T_tr0, double T_rot0,
+                                                     const std::vector<double>& times, MaxStep&& max_step) {
   if (!(T_tr0 >= 0.0) || !(T_rot0 >= 0.0)) throw std::invalid_argument("theory: temperatures must be >= 0");
   std::vector<CoolingState> out;
   out.reserve(times.size());
   double t = 0.0, x = T_tr0, y = T_rot0;
-  auto f = [&](double a, double b) { return cooling_rhs(c, a < 0.0 ? 0.0 : a, b); };
   for (double target : times) {
     if (!(target >= t)) throw std::invalid_argument("theory: times must be non-decreasing and >= 0");
     const double gap = target - t;
-    const long steps = gap > 0.0 ? static_cast<long>(std::ceil(gap / max_step)) : 0;
+    const double h_max = gap > 0.0 ? max_step(x, y) : 1.0;
+    if (!(h_max > 0.0)) throw std::invalid_argument("theory: max_step must be > 0");
+    const long steps = gap > 0.0 && std::isfinite(h_max) ? static_cast<long>(std::ceil(gap / h_max)) : 0;
     const double h = steps > 0 ? gap / steps : 0.0;
     for (long i = 0; i < steps; ++i) {
-      const auto k1 = f(x, y);
-      const auto k2 = f(x + 0.5 * h * k1[0], y + 0.5 * h * k1[1]);
-      const auto k3 = f(x + 0.5 * h * k2[0], y + 0.5 * h * k2[1]);
-      const auto k4 = f(x + h * k3[0], y + h * k3[1]);
+      const auto k1 = rhs(x, y);
+      const auto k2 = rhs(x + 0.5 * h * k1[0], y + 0.5 * h * k1[1]);
+      const auto k3 = rhs(x + 0.5 * h * k2[0], y + 0.5 * h * k2[1]);
+      const auto k4 = rhs(x + h * k3[0], y + h * k3[1]);
       x += h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]);
       y += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]);
     }
@@ -123,6 +127,15 @@ inline std::vector<CoolingState> integrate_cooling(const CoolingCoefficients& c,
     out.push_back({t, x, y});
   }
   return out;
+}
+
+// Fixed-step classical RK4 of the closed-form ODE above (integrate_two_temperatures with the constant
+// step bound max_step): the state at each requested time, every step <= max_step.
+inline std::vector<CoolingState> integrate_cooling(const CoolingCoefficients& c, double T_tr0, double T_rot0,
+                                                   const std::vector<double>& times, double max_step) {
+  if (!(max_step > 0.0)) throw std::invalid_argument("theory: max_step must be > 0");
+  return integrate_two_temperatures([&](double a, double b) { return cooling_rhs(c, a < 0.0 ? 0.0 : a, b); },
+                                    T_tr0, T_rot0, times, [max_step](double, double) { return max_step; });
 }
 
 }  // namespace edbd::theory

@@ -69,6 +69,19 @@ TEST_CASE("theory: free MSD phase average of the redraw form", "[theory][brownia
   CHECK(free_msd_phase_averaged(100 * dt, kT, m, dt) == Approx(6 * Dt * (100 * dt - dt / 3)).epsilon(1e-14));
 }
 
+TEST_CASE("theory: free Newtonian (ballistic) MSD", "[theory][brownian]") {
+  // 3 (kT/m) t^2: equal to the redraw form inside the first interval, and its limit dt -> infinity.
+  CHECK(free_msd_ballistic(0.0, kT, m) == 0.0);
+  for (double t : {0.1 * dt, 0.5 * dt, 0.999 * dt}) {
+    CHECK(free_msd_ballistic(t, kT, m) == Approx(free_msd_from_redraw(t, kT, m, dt)).epsilon(1e-15));
+    CHECK(free_msd_ballistic(t, kT, m) == Approx(3 * kT / m * t * t).epsilon(1e-15));
+  }
+  CHECK(free_msd_ballistic(37.0, kT, m) == Approx(free_msd_from_redraw(37.0, kT, m, 1e6)).epsilon(1e-15));
+  CHECK(free_msd_ballistic(2.0, kT, 2 * m) == Approx(0.5 * free_msd_ballistic(2.0, kT, m)).epsilon(1e-15));
+  CHECK_THROWS(free_msd_ballistic(-1.0, kT, m));
+  CHECK_THROWS(free_msd_ballistic(1.0, kT, 0.0));
+}
+
 TEST_CASE("theory: free MSD Monte Carlo of velocity redraws", "[theory][brownian]") {
   // 200000 free particles, velocity components N(0, kT/m) redrawn every dt, origin at a redraw.
   // Compare the sample MSD at t = 2.37 dt with the closed form; tolerance 5 standard errors.

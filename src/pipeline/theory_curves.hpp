@@ -1,0 +1,57 @@
+#pragma once
+// Theory curves for the workflow's figures (the program edbd-theory): every curve is evaluated by the
+// theory library (src/theory) or, for homogeneous cooling under a general rule, by
+// analysis/kinetic_cooling.hpp, with the physical parameters of the run config (system.radius,
+// system.mass, system.kT, system.inertia_factor, system.packing_fraction, dynamics.*,
+// produce.min_lag, produce.duration, analyse.fs_k_sigma, run.seed), so that plotting scripts never
+// re-implement a formula. Each curve is a table whose first column is the abscissa; the column names
+// are a contract with the plotting scripts (see theory_curves_help()).
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "analysis/table.hpp"
+#include "cli/config.hpp"
+#include "cli/program.hpp"
+
+namespace edbd::pipeline {
+
+// The curve names, in help order: equation-of-state, rdf, structure-factor, diffusion,
+// free-particle, cooling.
+const std::vector<std::string>& theory_curve_names();
+
+// Multi-line description of every curve (grid, columns, conventions) for --help.
+std::string theory_curves_help();
+
+// The table of one curve. Throws cli::UsageError for an unknown name or a curve the config does not
+// allow (cooling in Brownian mode); notes (e.g. an ignored tc_time) go to `log`.
+analysis::Table theory_curve(const std::string& curve, const cli::Config& config, std::ostream& log);
+
+// The single curves (see theory_curves_help() for grids and columns).
+analysis::Table equation_of_state_curve();
+analysis::Table rdf_curve(const cli::Config& config);
+analysis::Table structure_factor_curve(const cli::Config& config);
+analysis::Table diffusion_curve();
+analysis::Table free_particle_curve(const cli::Config& config);
+analysis::Table cooling_curve(const cli::Config& config, std::ostream& log);
+
+// Times of the free-particle curve: 40 log-spaced points per decade from produce.min_lag to
+// produce.duration (both included) united with dt_t j/20, j = 1 .. 400 (to 20 dt_t); sorted, unique.
+std::vector<double> free_particle_times(const cli::Config& config);
+
+// Times of the cooling curve: 0, produce.duration k/200 (k = 1 .. 200) and 199 log-spaced points from
+// produce.min_lag below produce.duration; sorted, unique (400 unless two coincide exactly).
+std::vector<double> cooling_times(const cli::Config& config);
+
+// Monte Carlo settings of the cooling curve (kinetic_cooling.hpp): table points in
+// x = T_rot/(T_tr + T_rot), samples (common random numbers, seed stage_seed(run.seed,
+// "theory-cooling")), RK4 steps per Enskog collision time.
+inline constexpr std::size_t cooling_table_points = 81;
+inline constexpr std::size_t cooling_samples = 200000;
+inline constexpr double cooling_steps_per_collision = 20.0;
+
+// The body of edbd-theory: checks that --output can be written, builds the curve and writes it as
+// CSV (header row, full precision, atomic). Returns the exit status.
+int write_theory_curve(const cli::Invocation& invocation, const std::string& curve);
+
+}  // namespace edbd::pipeline
