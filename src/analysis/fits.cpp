@@ -104,7 +104,15 @@ Estimate fit_long_time_diffusion(const std::vector<double>& lag, const std::vect
     first = a;
   }
   std::vector<std::size_t> sel;
-  if (first < n && static_cast<int>(n - first) >= o.min_points) {
+  if (std::isfinite(o.fixed_min_lag)) {
+    for (std::size_t i : u)
+      if (lag[i] >= o.fixed_min_lag * (1.0 - 1e-12)) sel.push_back(i);
+    e.rule = "fixed range";
+    if (sel.size() < 2) {
+      e.rule = "failed: fewer than 2 usable lags in the fixed range";
+      return e;
+    }
+  } else if (first < n && static_cast<int>(n - first) >= o.min_points) {
     sel.assign(u.begin() + static_cast<std::ptrdiff_t>(first), u.end());
     e.rule = "slope within " + std::to_string(o.slope_tolerance) + " of 1";
   } else {
@@ -238,7 +246,8 @@ Estimate fit_rotational_diffusion(const std::vector<double>& lag, const std::vec
   Estimate e;
   std::vector<std::size_t> sel;
   for (std::size_t i = 0; i < lag.size(); ++i)
-    if (usable(lag[i], pl[i], se[i], groups[i], o.min_groups) && pl[i] > o.lower && pl[i] < o.upper)
+    if (usable(lag[i], pl[i], se[i], groups[i], o.min_groups) && pl[i] > o.lower && pl[i] < o.upper &&
+        lag[i] >= o.min_lag * (1.0 - 1e-12) && lag[i] <= o.max_lag * (1.0 + 1e-12))
       sel.push_back(i);
   std::sort(sel.begin(), sel.end(), [&](std::size_t a, std::size_t b) { return lag[a] < lag[b]; });
   e.rule = "A exp(-l(l+1) D t) over " + std::to_string(o.lower) + " < P_l < " + std::to_string(o.upper);
@@ -343,6 +352,115 @@ CombinedEstimate combine_systems(const std::vector<Estimate>& systems) {
   else if (std::isfinite(c.spread_error)) c.error = c.spread_error;
   else c.error = c.fit_error;
   return c;
+}
+
+namespace {
+
+void require_same_lags(const CorrelationResults& a, const CorrelationResults& b) {
+  bool same = a.lag.size() == b.lag.size() && a.msd.mean.size() == b.msd.mean.size() &&
+              a.p2.mean.size() == b.p2.mean.size() && a.fs.size() == b.fs.size();
+  for (std::size_t i = 0; same && i < a.lag.size(); ++i)
+    same = std::abs(a.lag[i] - b.lag[i]) <= 1e-9 * std::max(std::abs(a.lag[i]), std::abs(b.lag[i]));
+  if (!same) throw std::invalid_argument("ensemble: systems have different lag bins (not the same production schedule)");
+}
+
+// Mean over the included systems, error max(spread / sqrt(M), sqrt(sum se^2) / M).
+CorrelationSeries mean_series(const std::vector<const CorrelationSeries*>& series) {
+  CorrelationSeries out;
+  if (series.empty() || series.front()->mean.empty()) return out;
+  const std::size_t n = series.front()->mean.size();
+  const double m = static_cast<double>(series.size());
+  out.mean.assign(n, 0.0), out.se.assign(n, 0.0), out.particle_se.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    double propagated = 0.0, particle = 0.0;
+    for (const auto* s : series) {
+      out.mean[i] += s->mean[i] / m;
+      propagated += s->se[i] * s->se[i];
+      particle += s->particle_se[i] * s->particle_se[i];
+    }
+    double var = 0.0;
+    for (const auto* s : series) var += (s->mean[i] - out.mean[i]) * (s->mean[i] - out.mean[i]);
+    const double spread = series.size() > 1 ? std::sqrt(var / (m - 1.0) / m) : std::nan("");
+    const double own = std::sqrt(propagated) / m;
+    out.se[i] = std::isfinite(spread) ? std::max(spread, std::isfinite(own) ? own : 0.0) : own;
+    out.particle_se[i] = std::sqrt(particle) / m;
+  }
+  return out;
+}
+
+}  // namespace
+
+CorrelationResults ensemble_correlations(const std::vector<CorrelationResults>& systems, std::size_t skip) {
+  std::vector<const CorrelationResults*> used;
+  for (std::size_t s = 0; s < systems.size(); ++s)
+    if (s != skip) used.push_back(&systems[s]);
+  if (used.empty()) throw std::invalid_argument("ensemble of no systems");
+  for (const auto& s : systems) require_same_lags(systems.front(), s);
+  if (used.size() == 1) return *used.front();  // one system: its own origin groups and errors
+  CorrelationResults out = *used.front();
+  out.binning = "ensemble of " + std::to_string(used.size()) + " systems (" + used.front()->binning + ")";
+  const auto gather = [&](auto member) {
+    std::vector<const CorrelationSeries*> v;
+    for (const auto* s : used) v.push_back(&member(*s));
+    return mean_series(v);
+  };
+  out.msd = gather([](const CorrelationResults& r) -> const CorrelationSeries& { return r.msd; });
+  out.alpha2 = gather([](const CorrelationResults& r) -> const CorrelationSeries& { return r.alpha2; });
+  out.p1 = gather([](const CorrelationResults& r) -> const CorrelationSeries& { return r.p1; });
+  out.p2 = gather([](const CorrelationResults& r) -> const CorrelationSeries& { return r.p2; });
+  for (std::size_t k = 0; k < out.fs.size(); ++k)
+    out.fs[k] = gather([k](const CorrelationResults& r) -> const CorrelationSeries& { return r.fs[k]; });
+  out.fs_directional.clear();
+  out.particles = 0;
+  for (std::size_t i = 0; i < out.groups.size(); ++i) out.groups[i] = used.size();
+  for (const auto* s : used) out.particles += s->particles;
+  return out;
+}
+
+RangeFit long_time_diffusion_fit(LongTimeFitOptions options) {
+  return [options](const CorrelationResults& r, const Estimate* range) {
+    LongTimeFitOptions o = options;
+    if (range) o.fixed_min_lag = range->t_min, o.max_lag = range->t_max * (1.0 + 1e-12);
+    return fit_long_time_diffusion(r, o);
+  };
+}
+
+RangeFit rotational_diffusion_fit(RotationalFitOptions options) {
+  return [options](const CorrelationResults& r, const Estimate* range) {
+    RotationalFitOptions o = options;
+    if (range) o.lower = -2.0, o.upper = 2.0, o.min_lag = range->t_min, o.max_lag = range->t_max;
+    return fit_rotational_diffusion(r, o);
+  };
+}
+
+RangeFit short_time_diffusion_fit(double dt_t, ShortTimeFitOptions options) {
+  // Its range [low, high] dt_t does not depend on the data.
+  return [dt_t, options](const CorrelationResults& r, const Estimate*) { return fit_short_time_diffusion(r, dt_t, options); };
+}
+
+Estimate fit_ensemble(const std::vector<CorrelationResults>& systems, const RangeFit& fit) {
+  if (systems.empty()) throw std::invalid_argument("ensemble of no systems");
+  if (systems.size() == 1) return fit(systems.front(), nullptr);
+  Estimate e = fit(ensemble_correlations(systems), nullptr);
+  if (!std::isfinite(e.value)) return e;
+  const double m = static_cast<double>(systems.size());
+  std::vector<double> replicas;
+  for (std::size_t s = 0; s < systems.size(); ++s) {
+    const Estimate r = fit(ensemble_correlations(systems, s), &e);
+    if (!std::isfinite(r.value)) {
+      e.error = std::numeric_limits<double>::quiet_NaN();
+      e.rule += "; jackknife failed: a refit without one system failed (" + r.rule + ")";
+      return e;
+    }
+    replicas.push_back(r.value);
+  }
+  double mean = 0.0, ss = 0.0;
+  for (const double v : replicas) mean += v / m;
+  for (const double v : replicas) ss += (v - mean) * (v - mean);
+  const double jackknife = std::sqrt((m - 1.0) / m * ss);
+  e.error = std::isfinite(e.error) ? std::max(e.error, jackknife) : jackknife;
+  e.rule += "; error: delete-one-system jackknife over " + std::to_string(systems.size()) + " systems";
+  return e;
 }
 
 }  // namespace edbd::analysis

@@ -39,6 +39,7 @@
 //     added; the max guards against a spread that is accidentally small for few systems. M = 1:
 //     the system's own fit error.
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -65,6 +66,8 @@ struct LongTimeFitOptions {
   std::size_t min_groups = 2;
   int min_points = 3;
   double max_lag = std::numeric_limits<double>::infinity();
+  // If finite: fit every usable lag in [fixed_min_lag, max_lag], no slope rule.
+  double fixed_min_lag = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ShortTimeFitOptions {
@@ -81,6 +84,8 @@ struct RotationalFitOptions {
   double lower = 0.05;  // lower < P_l < upper
   double upper = 0.9;
   std::size_t min_groups = 2;
+  double min_lag = 0.0;  // and min_lag <= t <= max_lag
+  double max_lag = std::numeric_limits<double>::infinity();
 };
 
 Estimate fit_long_time_diffusion(const std::vector<double>& lag, const std::vector<double>& msd,
@@ -112,5 +117,29 @@ struct CombinedEstimate {
 
 // Systems whose value is NaN (failed fits) are skipped.
 CombinedEstimate combine_systems(const std::vector<Estimate>& systems);
+
+// (e) Ensemble of M independent systems of one state point (same lag bins, checked up to
+// rounding): the correlation functions averaged over the systems, each lag's standard error the
+// larger of the spread across the systems, sd / sqrt(M), and the systems' own errors propagated
+// through the mean; the systems count as the independent groups. `skip` leaves one system out.
+CorrelationResults ensemble_correlations(const std::vector<CorrelationResults>& systems,
+                                         std::size_t skip = static_cast<std::size_t>(-1));
+
+// fit(r, range): the fit of r with its own range rule (range == nullptr), or over the lags
+// [range->t_min, range->t_max] only.
+using RangeFit = std::function<Estimate(const CorrelationResults&, const Estimate* range)>;
+
+// A fit of the ensemble-mean correlations (M >= 2), with the delete-one-system jackknife error
+// sqrt((M-1)/M sum (v_i - v_mean)^2) over the M refits without system i, on the range the full
+// ensemble's fit chose (a range rule re-run per replica adds its own discrete jumps): it contains
+// every correlation between lags, origins and particles, which the per-curve fit error ignores.
+// Error = max(jackknife, fit error of the mean curve); NaN if a refit fails. M = 1: the
+// system's own fit.
+Estimate fit_ensemble(const std::vector<CorrelationResults>& systems, const RangeFit& fit);
+
+// The three fits as RangeFits (the range overrides the options' range rules).
+RangeFit long_time_diffusion_fit(LongTimeFitOptions options = {});
+RangeFit rotational_diffusion_fit(RotationalFitOptions options = {});
+RangeFit short_time_diffusion_fit(double dt_t, ShortTimeFitOptions options = {});
 
 }  // namespace edbd::analysis

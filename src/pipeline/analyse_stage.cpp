@@ -32,8 +32,34 @@ analysis::Estimate measured(double value, double error, double t_min, double t_m
 
 struct SystemResult {
   std::vector<Table> tables;
-  std::map<std::string, analysis::Estimate> estimates;
+  std::map<std::string, analysis::Estimate> estimates;  // structure and pressure
+  analysis::CorrelationResults correlations;             // for the ensemble fits of D_t, D_r
+  bool origins_at_redraws = false;                       // time origins on the redraw clock
 };
+
+// D_t (long and short time) and D_r fitted to the ensemble-mean correlations of the systems,
+// with the delete-one-system jackknife error (fits.hpp fit_ensemble).
+std::map<std::string, analysis::Estimate> dynamics_estimates(const std::vector<SystemResult>& systems,
+                                                             const cli::Config& config) {
+  std::vector<analysis::CorrelationResults> c;
+  bool at_redraws = true;
+  for (const auto& s : systems) c.push_back(s.correlations), at_redraws = at_redraws && s.origins_at_redraws;
+  std::map<std::string, analysis::Estimate> out;
+  out["D_t_long"] = analysis::fit_ensemble(c, analysis::long_time_diffusion_fit());
+  analysis::Estimate dr = analysis::fit_ensemble(c, analysis::rotational_diffusion_fit());
+  if (config.dynamics.mode == cli::DynamicsMode::brownian && std::isfinite(config.dynamics.dt_r)) {
+    // The EDBD rotor's P2 decays at 6 D_r (1 + x_r / 12), x_r = kT dt_r^2 / I (physics.md sec. 7).
+    const double kT = config.system.kT, dt_r = config.dynamics.dt_r, inertia = moment_of_inertia(config);
+    const double factor = theory::brownian_rotor_long_time_rate(2, kT, inertia, dt_r) /
+                          (6.0 * theory::edbd_rotational_diffusion(kT, inertia, dt_r));
+    dr.value /= factor, dr.error /= factor;
+    analysis::ShortTimeFitOptions short_fit;
+    short_fit.origins_at_redraws = at_redraws;
+    out["D_t_short"] = analysis::fit_ensemble(c, analysis::short_time_diffusion_fit(config.dynamics.dt_t, short_fit));
+  }
+  out["D_r"] = dr;
+  return out;
+}
 
 Table series_table(const std::string& name, const std::vector<double>& x, const std::string& x_name,
                    const std::vector<std::pair<std::string, const analysis::CorrelationSeries*>>& series) {
@@ -101,20 +127,11 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
   out.tables.push_back(series_table("dynamics", c.lag, "lag",
                                     {{"msd", &c.msd}, {"alpha2", &c.alpha2}, {"p1", &c.p1},
                                      {"p2", &c.p2}, {"fs", &c.fs.front()}}));
-  out.estimates["D_t_long"] = analysis::fit_long_time_diffusion(c);
-  analysis::Estimate dr = analysis::fit_rotational_diffusion(c);
-  if (brownian && std::isfinite(config.dynamics.dt_r)) {
-    // The EDBD rotor's P2 decays at 6 D_r (1 + x_r / 12), x_r = kT dt_r^2 / I (physics.md sec. 7).
-    const double kT = config.system.kT, dt_r = config.dynamics.dt_r, inertia = moment_of_inertia(config);
-    const double factor = theory::brownian_rotor_long_time_rate(2, kT, inertia, dt_r) /
-                          (6.0 * theory::edbd_rotational_diffusion(kT, inertia, dt_r));
-    dr.value /= factor, dr.error /= factor;
-    analysis::ShortTimeFitOptions short_fit;
+  out.correlations = c;
+  if (brownian) {
     const double phase = std::remainder(times.front(), config.dynamics.dt_t);
-    short_fit.origins_at_redraws = std::abs(phase) < 1e-9 * config.dynamics.dt_t;
-    out.estimates["D_t_short"] = analysis::fit_short_time_diffusion(c, config.dynamics.dt_t, short_fit);
+    out.origins_at_redraws = std::abs(phase) < 1e-9 * config.dynamics.dt_t;
   }
-  out.estimates["D_r"] = dr;
 
   // Structure: g(r), S(k) and Q6 over evenly picked frames.
   analysis::RdfAccumulator rdf(0.5 * box.edge * (1.0 - 1e-9), config.analyse.rdf_bin_sigma * sigma);
@@ -150,9 +167,15 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
   st.add_column("S", s.S);
   st.add_column("S_err", s.S_error);
   out.tables.push_back(st);
-  const auto contact = rdf.contact_value(sigma, 0.1 * sigma);
-  out.estimates["contact_value"] = measured(contact.value, contact.error, sigma, 1.1 * sigma,
-                                            contact.bins_used, "quadratic fit of g over [sigma, 1.1 sigma]");
+  try {
+    const auto contact = rdf.contact_value(sigma, 0.1 * sigma);
+    out.estimates["contact_value"] = measured(contact.value, contact.error, sigma, 1.1 * sigma,
+                                              contact.bins_used, "quadratic fit of g over [sigma, 1.1 sigma]");
+  } catch (const std::invalid_argument&) {
+    // Too few pairs near contact (a very dilute system): no estimate rather than no analysis.
+    out.estimates["contact_value"] = measured(std::nan(""), std::nan(""), sigma, 1.1 * sigma, 0,
+                                              "none: too few pairs within [sigma, 1.1 sigma]");
+  }
   out.estimates["q6"] = measured(q6, 0.0, times[picked.front()], times[picked.back()],
                                  static_cast<int>(picked.size()), "frame average of the global Q6");
   return out;
@@ -176,6 +199,7 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
     tables.push_back(analysis::ensemble_table(per_system));
   }
   std::map<std::string, io::ScalarResult> scalars;
+  for (const auto& [name, e] : dynamics_estimates(systems, config)) scalars[name] = {e.value, e.error};
   for (const auto& [name, _] : systems.front().estimates) {
     std::vector<analysis::Estimate> values;
     for (const auto& s : systems) values.push_back(s.estimates.at(name));

@@ -4,6 +4,7 @@
 // kT dt_r / (2 I) within 2 %.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -223,4 +224,89 @@ TEST_CASE("analysis: short-time fit with time origins on redraws uses the exact 
   CHECK(exact.value == Approx(d).epsilon(1e-9));
   const auto averaged = edbd::analysis::fit_short_time_diffusion(lag, msd, se, groups, dt);
   CHECK(std::abs(averaged.value / d - 1.0) > 0.02);
+}
+
+namespace {
+
+// Correlations of N independent 3D random walks (diffusion coefficient D) on a production-like
+// schedule: 4 overlapping origins over [0, T], each with log-spaced lags (10 per decade) to T.
+analysis::CorrelationResults random_walk_system(std::mt19937_64& rng, std::size_t n, double D, double T) {
+  std::vector<double> origins{0.0, 0.25 * T, 0.5 * T, 0.75 * T}, times{T};
+  for (double o : origins) {
+    times.push_back(o);
+    for (double l : log_lags(0.01, T, 10.0))
+      if (o + l <= T) times.push_back(o + l);
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }),
+              times.end());
+  analysis::LagOptions opt;
+  opt.origin_times = origins;
+  analysis::CorrelationAccumulator acc(times, {}, opt);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vec3> r(n, Vec3::Zero());
+  double t = 0.0;
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    const double s = std::sqrt(2.0 * D * (times[f] - t));
+    for (auto& x : r) x += s * Vec3(g(rng), g(rng), g(rng));
+    t = times[f];
+    acc.add_frame(f, r, std::vector<Vec3>{});
+  }
+  return acc.results();
+}
+
+}  // namespace
+
+TEST_CASE("analysis: ensemble fit of D has a calibrated delete-one-system jackknife error",
+          "[analysis][fits][ensemble]") {
+  // 40 independent ensembles of M = 6 systems of 60 random walkers (D = 0.37, T = 50). Over the
+  // ensembles z = (D_fit - D) / error should have <z^2> near 1: the jackknife error with M - 1 = 5
+  // degrees of freedom gives <z^2> = 5/3 for Student-t z; with 40 ensembles the statistical
+  // uncertainty of <z^2> is about 0.5, so 0.4 < <z^2> < 3.5 holds unless the error is off by a
+  // factor of ~1.6 or more. The single-system curve-fit error (origins overlap; lags correlated)
+  // is known to be too small: its <z^2> over the same systems must exceed the jackknife's.
+  std::mt19937_64 rng(20261213);
+  const double D = 0.37;
+  const int ensembles = 40, M = 6;
+  double z2_jack = 0.0, z2_single = 0.0;
+  int singles = 0;
+  for (int e = 0; e < ensembles; ++e) {
+    std::vector<analysis::CorrelationResults> systems;
+    for (int m = 0; m < M; ++m) systems.push_back(random_walk_system(rng, 60, D, 50.0));
+    const auto fit = analysis::long_time_diffusion_fit();
+    const analysis::Estimate est = analysis::fit_ensemble(systems, fit);
+    REQUIRE(std::isfinite(est.value));
+    REQUIRE(est.error > 0.0);
+    z2_jack += std::pow((est.value - D) / est.error, 2) / ensembles;
+    for (const auto& s : systems) {
+      const analysis::Estimate one = fit(s, nullptr);
+      if (std::isfinite(one.value) && one.error > 0.0) z2_single += std::pow((one.value - D) / one.error, 2), ++singles;
+    }
+  }
+  z2_single /= singles;
+  WARN("ensemble jackknife <z^2> = " << z2_jack << "; single-system fit error <z^2> = " << z2_single);
+  CHECK(z2_jack > 0.4);
+  CHECK(z2_jack < 3.5);
+  CHECK(z2_single > z2_jack);
+}
+
+TEST_CASE("analysis: ensemble correlations average the systems and refuse different schedules",
+          "[analysis][fits][ensemble]") {
+  std::mt19937_64 rng(7);
+  std::vector<analysis::CorrelationResults> systems{random_walk_system(rng, 20, 1.0, 10.0),
+                                                    random_walk_system(rng, 20, 1.0, 10.0),
+                                                    random_walk_system(rng, 20, 1.0, 10.0)};
+  const auto mean = analysis::ensemble_correlations(systems);
+  const auto without_first = analysis::ensemble_correlations(systems, 0);
+  for (std::size_t i = 0; i < mean.lag.size(); i += 7) {
+    const double expected = (systems[0].msd.mean[i] + systems[1].msd.mean[i] + systems[2].msd.mean[i]) / 3.0;
+    CHECK(mean.msd.mean[i] == Approx(expected).epsilon(1e-14));
+    CHECK(without_first.msd.mean[i] == Approx((systems[1].msd.mean[i] + systems[2].msd.mean[i]) / 2.0).epsilon(1e-14));
+    CHECK(mean.groups[i] == 3);
+    double var = 0.0;
+    for (const auto& s : systems) var += std::pow(s.msd.mean[i] - expected, 2);
+    CHECK(mean.msd.se[i] >= std::sqrt(var / 2.0 / 3.0) * (1 - 1e-12));
+  }
+  systems.push_back(random_walk_system(rng, 20, 1.0, 12.0));  // another schedule
+  CHECK_THROWS_WITH(analysis::ensemble_correlations(systems), Catch::Contains("lag bins"));
 }
