@@ -47,12 +47,15 @@ std::map<std::string, analysis::Estimate> dynamics_estimates(const std::vector<S
   std::map<std::string, analysis::Estimate> out;
   out["D_t_long"] = analysis::fit_ensemble(c, analysis::long_time_diffusion_fit());
   analysis::Estimate dr = analysis::fit_ensemble(c, analysis::rotational_diffusion_fit());
-  if (config.dynamics.mode == cli::DynamicsMode::brownian && std::isfinite(config.dynamics.dt_r)) {
+  const bool brownian = config.dynamics.mode == cli::DynamicsMode::brownian;
+  if (brownian && std::isfinite(config.dynamics.dt_r)) {
     // The EDBD rotor's P2 decays at 6 D_r (1 + x_r / 12), x_r = kT dt_r^2 / I (physics.md sec. 7).
     const double kT = config.system.kT, dt_r = config.dynamics.dt_r, inertia = moment_of_inertia(config);
     const double factor = theory::brownian_rotor_long_time_rate(2, kT, inertia, dt_r) /
                           (6.0 * theory::edbd_rotational_diffusion(kT, inertia, dt_r));
     dr.value /= factor, dr.error /= factor;
+  }
+  if (brownian) {
     analysis::ShortTimeFitOptions short_fit;
     short_fit.origins_at_redraws = at_redraws;
     out["D_t_short"] = analysis::fit_ensemble(c, analysis::short_time_diffusion_fit(config.dynamics.dt_t, short_fit));
@@ -210,6 +213,7 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
     // Normalised by the free EDBD values D_0 = kT dt_t / (2 m), D_r0 = kT dt_r / (2 I).
     const double d0 = theory::edbd_translational_diffusion(config.system.kT, config.system.mass, config.dynamics.dt_t);
     scalars["D_t_long_over_D0"] = {scalars["D_t_long"].value / d0, scalars["D_t_long"].error / d0};
+    scalars["D_t_short_over_D0"] = {scalars["D_t_short"].value / d0, scalars["D_t_short"].error / d0};
     if (std::isfinite(config.dynamics.dt_r)) {
       const double dr0 = theory::edbd_rotational_diffusion(config.system.kT, moment_of_inertia(config), config.dynamics.dt_r);
       scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0};
