@@ -1,15 +1,10 @@
 #!/usr/bin/env bash
-# README command 1: install the Debian packages, build (Release) and run the main job: an engine
-# demonstration and a quick init -> equilibrate -> produce chain into results/quick-chain/.
+# README command 1: install the Debian packages, build (Release) and run the main job: the Snakemake
+# workflow on its quick default config (config/config.yaml, about 15 minutes on 2 cores). Extra
+# arguments go to snakemake, e.g. `bash scripts/run-main.sh --configfile config/tiny.yaml`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-./build/src/tools/edbd-demo
-out=results/quick-chain
-mkdir -p "$out"
-config=config/quick-chain.yaml
-./build/src/tools/edbd-init --config "$config" --output "$out/init.h5"
-./build/src/tools/edbd-equilibrate --config "$config" --input "$out/init.h5" --output "$out/equilibrated.h5"
-./build/src/tools/edbd-produce --config "$config" --input "$out/equilibrated.h5" --output "$out/trajectory.h5md"
-echo "main job done: $out/{init.h5,equilibrated.h5,trajectory.h5md}"
+snakemake -j2 "$@"
+echo "main job done: figures in results/figures/ (index: results/README.md), checks in results/checks/validation.csv"

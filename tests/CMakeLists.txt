@@ -47,3 +47,15 @@ endif()
 add_test(NAME "reference: schema and loader"
          COMMAND /usr/bin/python3 -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/analysis/tests -v)
 set_tests_properties("reference: schema and loader" PROPERTIES TIMEOUT 300)
+
+# The Snakemake workflow end to end on config/tiny.yaml with the programs of this build, into a
+# results folder inside the build tree (tests/workflow/run_tiny_workflow.sh says what it checks).
+# RUN_SERIAL: it runs `snakemake -j2` itself.
+find_program(SNAKEMAKE snakemake)
+if(SNAKEMAKE)
+  add_test(NAME "workflow: tiny config end to end (figures, key numbers, reruns)"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_tiny_workflow.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
+  set_tests_properties("workflow: tiny config end to end (figures, key numbers, reruns)"
+                       PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The Snakemake workflow end to end on config/tiny.yaml (a few minutes on 2 cores), into a
+# results folder of its own: every figure of workflow/rules/figures.smk exists (PNG, PDF,
+# caption), the validation of the key numbers passed (free D_t and D_r, Z against
+# Carnahan-Starling; the validation job fails the workflow otherwise), a second run has nothing to
+# do, and a new friction value in the config runs only its own production and analysis.
+# Usage: run_tiny_workflow.sh <project root> <folder of the edbd programs> <output folder>
+set -euo pipefail
+root=$1 programs=$2 out=$3
+cd "$root"
+rm -rf "$out"
+mkdir -p "$out"
+run() { snakemake -j2 --configfile config/tiny.yaml --config "results=$out" "programs=$programs" "$@"; }
+fail() { echo "workflow test: $*" >&2; exit 1; }
+
+run --quiet > "$out/first-run.log" 2>&1 || { tail -40 "$out/first-run.log" >&2; fail "the tiny workflow failed"; }
+
+figures=$(sed -n 's/^    "\([a-z0-9_]*\)": dict($/\1/p' workflow/rules/figures.smk)
+[ -n "$figures" ] || fail "no figures found in workflow/rules/figures.smk"
+n=0
+for f in $figures; do
+  for ext in png pdf txt; do
+    [ -s "$out/figures/$f.$ext" ] || fail "missing or empty figure file $out/figures/$f.$ext"
+  done
+  n=$((n + 1))
+done
+echo "workflow test: all $n figures present (png, pdf, caption)"
+
+[ -s "$out/checks/validation.csv" ] || fail "no validation table"
+if grep -q ',FAIL$' "$out/checks/validation.csv"; then fail "a validation check failed"; fi
+checks=$(($(wc -l < "$out/checks/validation.csv") - 1))
+[ "$checks" -ge 3 ] || fail "only $checks validation checks"
+echo "workflow test: $checks key-number checks passed:"
+cut -d, -f1,4,6,8 "$out/checks/validation.csv" | sed 's/^/  /'
+
+run -n > "$out/second-run.log" 2>&1 || fail "dry run after the first run failed"
+grep -q "Nothing to be done" "$out/second-run.log" || { cat "$out/second-run.log" >&2; fail "a second run would redo jobs"; }
+echo "workflow test: a second run has nothing to do"
+
+# One more friction value in the Newtonian Coulomb series: only that branch runs (2 seeds).
+/usr/bin/python3 -c '
+import sys, yaml
+c = yaml.safe_load(open("config/tiny.yaml"))
+c["studies"]["newtonian_coulomb"]["vary"]["dynamics.friction"].append(0.3)
+yaml.safe_dump(c, open(sys.argv[1], "w"))' "$out/extended.yaml"
+snakemake -n -j2 --configfile "$out/extended.yaml" --config "results=$out" "programs=$programs" > "$out/extended.log" 2>&1 \
+  || { cat "$out/extended.log" >&2; fail "dry run of the extended config failed"; }
+count() { awk -v r="$1" '$1 == r {print $2}' "$out/extended.log" | head -1; }
+for r in init equilibrate; do
+  [ -z "$(count $r)" ] || fail "adding a friction value reruns $r ($(count $r) jobs): the state must be shared"
+done
+[ "$(count produce)" = "2" ] || fail "expected 2 new production runs (2 seeds), got '$(count produce)'"
+[ "$(count analyse)" = "1" ] || fail "expected 1 new analysis, got '$(count analyse)'"
+echo "workflow test: a new friction value runs only its branch ($(count produce) productions, $(count analyse) analysis)"

@@ -1,0 +1,18 @@
+# Key numbers against theory (free D_t and D_r, Z against Carnahan-Starling): the table
+# results/checks/validation.csv; the job fails (and with it the workflow) when one is out of its
+# tolerance, which is derived from the run's own standard errors.
+CHECK_STUDIES = [s for s in ("free_particle", "smooth_phi_series") if s in STUDIES]
+
+
+rule validation:
+    input:
+        theory=f"{RESULTS}/theory/equation-of-state.csv",
+        analyses=[f for s in CHECK_STUDIES for n in STUDIES[s]["points"] for f in analysis_files(s, n)],
+        module="workflow/scripts/edbd_figures.py",
+    output:
+        f"{RESULTS}/checks/validation.csv",
+    params:
+        studies={s: study_metadata(s) for s in CHECK_STUDIES},
+        sigmas=3.0,
+    script:
+        "../scripts/validate.py"

@@ -1,0 +1,169 @@
+# State points, runs and shared states of the configured studies (no rules here).
+#
+# A point's edbd parameters are defaults < study parameters < its vary combination or explicit
+# point. Every stage gets them as --set options through `params`, so a changed value reruns
+# exactly the jobs whose command changed. Init and equilibration depend only on the system, init
+# and equilibrate sections (and on the dynamics when the equilibration uses the production
+# dynamics): points that agree there share one equilibrated state per seed under
+# results/states/<state>/, so adding a friction value or a production parameter runs only
+# production and analysis for the new branch.
+import hashlib
+import itertools
+import math
+import shlex
+
+BIN = config["programs"]
+RESULTS = config.get("results", "results")
+REFERENCE = config.get("reference", "analysis/reference")
+
+
+def program(name):
+    return f"{BIN}/edbd-{name}"
+
+
+def format_value(value):
+    """A config value as edbd's --set expects it (YAML notation, infinity as .inf)."""
+    if isinstance(value, bool):
+        raise ValueError(f"boolean values are not edbd parameters: {value}")
+    if isinstance(value, float):
+        if math.isinf(value):
+            return ".inf" if value > 0 else "-.inf"
+        return repr(value)
+    return str(value)
+
+
+def point_name(values):
+    """Folder name of a point: 'friction-0.5', 'packing_fraction-0.45_radius-1.0'."""
+    parts = [f"{key.split('.')[-1]}-{format_value(v).replace(' ', '')}" for key, v in values.items()]
+    return "_".join(parts) or "base"
+
+
+def state_parameters(parameters):
+    """The parameters the init and equilibrate stages depend on."""
+    prefixes = ("system.", "init.", "equilibrate.")
+    if parameters.get("equilibrate.dynamics", "newtonian-elastic") == "production":
+        prefixes += ("dynamics.",)
+    return {k: v for k, v in sorted(parameters.items()) if k.startswith(prefixes)}
+
+
+def state_name(parameters):
+    sets = state_parameters(parameters)
+    digest = hashlib.sha256(repr(sorted((k, format_value(v)) for k, v in sets.items())).encode()).hexdigest()[:10]
+    phi = format_value(parameters.get("system.packing_fraction", "default"))
+    return f"phi-{phi}_{digest}"
+
+
+def build_studies():
+    studies = {}
+    for study, spec in config["studies"].items():
+        base = {**config["defaults"], **spec.get("parameters", {})}
+        variations = []
+        keys = list(spec.get("vary", {}))
+        if keys:
+            for combo in itertools.product(*(spec["vary"][k] for k in keys)):
+                variations.append(dict(zip(keys, combo)))
+        explicit = [dict(p) for p in spec.get("points", [])]
+        # Explicit points are named by their first key(s), as few as keep the names unique.
+        width = next(
+            (w for w in range(1, 1 + max((len(p) for p in explicit), default=0))
+             if len({point_name(dict(list(p.items())[:w])) for p in explicit}) == len(explicit)),
+            None,
+        )
+        named = [(point_name(v), v) for v in variations]
+        named += [(point_name(dict(list(p.items())[:width]) if width else p), p) for p in explicit]
+        if not named:
+            named = [("base", {})]
+        points = {}
+        for name, values in named:
+            if name in points:
+                raise ValueError(f"config: study {study}: two points are both named {name}")
+            parameters = {**base, **values}
+            points[name] = {
+                "name": name,
+                "values": values,
+                "parameters": parameters,
+                "state": state_name(parameters),
+                "dir": f"{RESULTS}/{study}/{name}",
+            }
+        studies[study] = {
+            "name": study,
+            "description": spec.get("description", ""),
+            "ensemble": spec.get("ensemble", config["ensemble"]),
+            "points": points,
+        }
+    return studies
+
+
+STUDIES = build_studies()
+STATES = {}
+for _study in STUDIES.values():
+    for _point in _study["points"].values():
+        STATES.setdefault(_point["state"], state_parameters(_point["parameters"]))
+
+
+def seeds(study):
+    return [config["seed"] + s for s in range(STUDIES[study]["ensemble"])]
+
+
+def state_seeds(state):
+    """Every seed any point of this state needs."""
+    needed = set()
+    for study in STUDIES.values():
+        if any(p["state"] == state for p in study["points"].values()):
+            needed.update(seeds(study["name"]))
+    return sorted(needed)
+
+
+def point(wildcards):
+    return STUDIES[wildcards.study]["points"][wildcards.point]
+
+
+def as_sets(parameters):
+    return " ".join(shlex.quote(f"--set={k}={format_value(v)}") for k, v in sorted(parameters.items()))
+
+
+def state_sets(wildcards):
+    return as_sets(STATES[wildcards.state])
+
+
+def point_sets(wildcards):
+    return as_sets(point(wildcards)["parameters"])
+
+
+def trajectories(study, name):
+    return [f"{RESULTS}/{study}/{name}/seed-{s}/trajectory.h5md" for s in seeds(study)]
+
+
+def equilibrated_states(study, name):
+    state = STUDIES[study]["points"][name]["state"]
+    return [f"{RESULTS}/states/{state}/seed-{s}/equilibrated.h5" for s in seeds(study)]
+
+
+ANALYSIS_TABLES = ["dynamics", "energies", "rdf", "structure_factor"]
+
+
+def analysis_files(study, name):
+    d = STUDIES[study]["points"][name]["dir"]
+    return [f"{d}/analysis.h5"] + [f"{d}/analysis.{t}.csv" for t in ANALYSIS_TABLES]
+
+
+def study_metadata(study):
+    """What a figure script needs to know of a study: its points, their folders and parameters."""
+    s = STUDIES[study]
+    return {
+        "name": study,
+        "ensemble": s["ensemble"],
+        "states_dir": f"{RESULTS}/states",
+        "seeds": seeds(study),
+        "points": [
+            {k: p[k] for k in ("name", "values", "parameters", "dir", "state")} for p in s["points"].values()
+        ],
+    }
+
+
+wildcard_constraints:
+    study="[a-z][a-z0-9_]*",
+    point="[^/]+",
+    state="[^/]+",
+    seed="[0-9]+",
+    curve="[a-z-]+",

@@ -1,0 +1,128 @@
+# The figure-level comparisons. Each figure names the studies it needs (it is made when they are
+# all configured; optional studies are added when present), the theory curves it overlays per
+# point (edbd-theory at the point's parameters) or globally, and its script. Every figure writes
+# results/figures/<name>.png, .pdf and a caption file .txt (parameters, ensemble size, sources).
+FIGURES = {
+    "fig4_01_free_msd": dict(
+        script="fig_free_particle.py",
+        studies=["free_particle"],
+        point_theory=["free-particle"],
+        theory=["diffusion"],
+    ),
+    "fig4_02_lange_structure": dict(
+        script="fig_structure.py", studies=["smooth_phi_series"], point_theory=["rdf", "structure-factor"]
+    ),
+    "fig4_03_lange_dynamics": dict(
+        script="fig_lange_dynamics.py", studies=["smooth_phi_series"], point_theory=["free-particle"]
+    ),
+    "fig4_04_equilibration": dict(
+        script="fig_equilibration.py", studies=["smooth_phi_series"], states=True
+    ),
+    "fig4_07_newtonian_energies": dict(
+        script="fig_newtonian.py",
+        studies=["newtonian_thesis_rule", "newtonian_coulomb"],
+        point_theory=["cooling"],
+        kind="energies",
+    ),
+    "fig4_08_newtonian_msd": dict(
+        script="fig_newtonian.py",
+        studies=["newtonian_thesis_rule", "newtonian_coulomb"],
+        point_theory=["free-particle"],
+        kind="msd",
+    ),
+    "fig4_09_newtonian_p2": dict(
+        script="fig_newtonian.py",
+        studies=["newtonian_thesis_rule", "newtonian_coulomb"],
+        point_theory=["free-particle"],
+        kind="p2",
+    ),
+    "fig4_10_newtonian_temperature_ratio": dict(
+        script="fig_newtonian.py",
+        studies=["newtonian_thesis_rule", "newtonian_coulomb"],
+        point_theory=["cooling"],
+        kind="ratio",
+    ),
+    "fig4_11_brownian_friction": dict(
+        script="fig_brownian_friction.py", studies=["brownian_friction"], point_theory=["free-particle"]
+    ),
+    "fig4_12_energy_conserving": dict(
+        script="fig_energy_conserving.py",
+        studies=["energy_conserving_newtonian", "energy_conserving_brownian"],
+        point_theory=["free-particle"],
+    ),
+    "fig4_16_translational_diffusion": dict(
+        script="fig_diffusion.py",
+        studies=["smooth_phi_series"],
+        optional=["rough_phi_series"],
+        theory=["diffusion"],
+        kind="translational",
+    ),
+    "fig4_18_rotational_diffusion": dict(
+        script="fig_diffusion.py",
+        studies=["smooth_phi_series"],
+        optional=["rough_phi_series"],
+        theory=["diffusion"],
+        kind="rotational",
+    ),
+    "fig4_20_msd_vs_phi": dict(
+        script="fig_phi_series.py", studies=["smooth_phi_series"], optional=["rough_phi_series"]
+    ),
+    "fig4_21_independence": dict(
+        script="fig_independence.py", studies=["radius_independence", "timestep_independence"]
+    ),
+    "eos_compressibility_factor": dict(
+        script="fig_eos.py",
+        studies=["smooth_phi_series"],
+        optional=["rough_phi_series"],
+        theory=["equation-of-state"],
+    ),
+}
+
+ACTIVE_FIGURES = {
+    name: fig for name, fig in FIGURES.items() if all(s in STUDIES for s in fig["studies"])
+}
+
+
+def figure_studies(fig):
+    return [s for s in fig["studies"] + fig.get("optional", []) if s in STUDIES]
+
+
+def figure_inputs(fig):
+    files = [f"workflow/scripts/{fig['script']}", "workflow/scripts/edbd_figures.py", "analysis/edbd_reference.py"]
+    files += sorted(glob.glob(f"{REFERENCE}/*.yaml") + glob.glob(f"{REFERENCE}/*.csv"))
+    files += [f"{RESULTS}/theory/{c}.csv" for c in fig.get("theory", [])]
+    for study in figure_studies(fig):
+        for name, p in STUDIES[study]["points"].items():
+            files += analysis_files(study, name)
+            files += [f"{p['dir']}/theory/{c}.csv" for c in fig.get("point_theory", [])]
+            if fig.get("states"):
+                files += equilibrated_states(study, name)
+    return files
+
+
+def figure_outputs(name):
+    return [f"{RESULTS}/figures/{name}.{ext}" for ext in ("png", "pdf", "txt")]
+
+
+for _name, _fig in ACTIVE_FIGURES.items():
+
+    rule:
+        name:
+            f"figure_{_name}"
+        input:
+            figure_inputs(_fig),
+        output:
+            png=f"{RESULTS}/figures/{_name}.png",
+            pdf=f"{RESULTS}/figures/{_name}.pdf",
+            caption=f"{RESULTS}/figures/{_name}.txt",
+        params:
+            figure=_name,
+            script=_fig["script"],
+            kind=_fig.get("kind", ""),
+            studies={s: study_metadata(s) for s in figure_studies(_fig)},
+            reference=REFERENCE,
+            theory_dir=f"{RESULTS}/theory",
+        resources:
+            runtime=10,
+        script:
+            "../scripts/figure.py"

@@ -1,0 +1,158 @@
+# The simulation chain: init -> equilibrate (shared per state and seed) -> produce (optionally in
+# checkpointed segments) -> analyse (ensemble of one point). Every rule runs one edbd program,
+# which is an input (a rebuilt program reruns what it made); progress lines go to the log.
+
+SEGMENTS = config["segments"]
+
+
+def production_duration(wildcards):
+    parameters = point(wildcards)["parameters"]
+    if "produce.duration" not in parameters:
+        raise ValueError(
+            f"config: segments = {SEGMENTS} needs produce.duration in study {wildcards.study} "
+            "(the segment ends are fractions of it)"
+        )
+    return float(parameters["produce.duration"])
+
+
+def start_state(wildcards):
+    return f"{RESULTS}/states/{point(wildcards)['state']}/seed-{wildcards.seed}/equilibrated.h5"
+
+
+def previous_segment(wildcards, k):
+    run = f"{RESULTS}/{wildcards.study}/{wildcards.point}/seed-{wildcards.seed}"
+    return [f"{run}/segment-{k - 1}.done"] if k > 1 else []
+
+
+rule init:
+    input:
+        prog=program("init"),
+    output:
+        f"{RESULTS}/states/{{state}}/seed-{{seed}}/init.h5",
+    params:
+        sets=state_sets,
+    log:
+        f"{RESULTS}/logs/states/{{state}}/seed-{{seed}}/init.log",
+    resources:
+        runtime=30,
+    shell:
+        "{input.prog} {params.sets} --seed {wildcards.seed} --output {output} > {log}"
+
+
+rule equilibrate:
+    input:
+        prog=program("equilibrate"),
+        state=rules.init.output,
+    output:
+        f"{RESULTS}/states/{{state}}/seed-{{seed}}/equilibrated.h5",
+    params:
+        sets=state_sets,
+    log:
+        f"{RESULTS}/logs/states/{{state}}/seed-{{seed}}/equilibrate.log",
+    resources:
+        runtime=120,
+    shell:
+        "{input.prog} {params.sets} --seed {wildcards.seed} --input {input.state} --output {output} > {log}"
+
+
+# Segment k < SEGMENTS of a production run: runs to k/SEGMENTS of the duration, leaves the
+# checkpoint and partial trajectory for segment k + 1 and marks itself done.
+rule produce_segment:
+    input:
+        prog=program("produce"),
+        start=start_state,
+        previous=lambda wc: previous_segment(wc, int(wc.k)),
+    output:
+        touch(f"{RESULTS}/{{study}}/{{point}}/seed-{{seed}}/segment-{{k}}.done"),
+    wildcard_constraints:
+        k="[0-9]+",
+    params:
+        sets=point_sets,
+        trajectory=lambda wc: f"{RESULTS}/{wc.study}/{wc.point}/seed-{wc.seed}/trajectory.h5md",
+        resume=lambda wc: "--resume" if int(wc.k) > 1 else "",
+        stop=lambda wc: repr(production_duration(wc) * int(wc.k) / SEGMENTS),
+    log:
+        f"{RESULTS}/logs/{{study}}/{{point}}/seed-{{seed}}/produce-{{k}}.log",
+    resources:
+        runtime=240,
+    shell:
+        "{input.prog} {params.sets} --seed {wildcards.seed} --input {input.start} "
+        "--output {params.trajectory} {params.resume} --stop-after {params.stop} > {log}"
+
+
+rule produce:
+    input:
+        prog=program("produce"),
+        start=start_state,
+        previous=lambda wc: previous_segment(wc, SEGMENTS),
+    output:
+        f"{RESULTS}/{{study}}/{{point}}/seed-{{seed}}/trajectory.h5md",
+    params:
+        sets=point_sets,
+        resume="--resume" if SEGMENTS > 1 else "",
+    log:
+        f"{RESULTS}/logs/{{study}}/{{point}}/seed-{{seed}}/produce-{SEGMENTS}.log",
+    resources:
+        runtime=240,
+    shell:
+        "{input.prog} {params.sets} --seed {wildcards.seed} --input {input.start} "
+        "--output {output} {params.resume} > {log}"
+
+
+rule analyse:
+    input:
+        prog=program("analyse"),
+        trajectories=lambda wc: trajectories(wc.study, wc.point),
+    output:
+        multiext(f"{RESULTS}/{{study}}/{{point}}/analysis", ".h5", *[f".{t}.csv" for t in ANALYSIS_TABLES]),
+    params:
+        sets=point_sets,
+        seed=config["seed"],
+    log:
+        f"{RESULTS}/logs/{{study}}/{{point}}/analyse.log",
+    resources:
+        runtime=30,
+    shell:
+        "{input.prog} {params.sets} --seed {params.seed} --input {input.trajectories} "
+        "--output {output[0]} > {log}"
+
+
+# Theory curves from the C++ theory library: per point (at its parameters) and global.
+rule theory_point:
+    input:
+        prog=program("theory"),
+    output:
+        f"{RESULTS}/{{study}}/{{point}}/theory/{{curve}}.csv",
+    params:
+        sets=point_sets,
+    log:
+        f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
+    resources:
+        runtime=5,
+    shell:
+        "{input.prog} --curve {wildcards.curve} {params.sets} --output {output} > {log}"
+
+
+rule theory_global:
+    input:
+        prog=program("theory"),
+    output:
+        f"{RESULTS}/theory/{{curve}}.csv",
+    log:
+        f"{RESULTS}/logs/theory/{{curve}}.log",
+    resources:
+        runtime=5,
+    shell:
+        "{input.prog} --curve {wildcards.curve} --output {output} > {log}"
+
+
+rule summarise:
+    input:
+        script_module="workflow/scripts/edbd_figures.py",
+        analyses=lambda wc: [f"{p['dir']}/analysis.h5" for p in STUDIES[wc.study]["points"].values()],
+    output:
+        f"{RESULTS}/{{study}}/summary.csv",
+    params:
+        study=lambda wc: study_metadata(wc.study),
+    script:
+        "../scripts/summarise.py"

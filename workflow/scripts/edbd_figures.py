@@ -1,0 +1,243 @@
+"""Shared helpers of the figure scripts: reading the workflow's results, theory curves and
+reference data, and writing a figure as PNG + PDF with its caption file.
+
+The figure scripts run under Snakemake's `script:` directive (Snakemake's own Python, Debian's
+/usr/bin/python3 with numpy, h5py, matplotlib, yaml). They only read what the edbd programs wrote:
+analysis results (analysis.h5 and its CSV tables), theory curves (edbd-theory CSV), equilibrated
+state files and the reference folder. No physics formula is re-implemented here.
+"""
+import math
+import os
+import sys
+from dataclasses import dataclass, field
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+
+PROJECT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(PROJECT, "analysis"))
+import edbd_reference  # noqa: E402
+
+
+def read_csv(path):
+    """A CSV table with a header row as a dict of numpy columns."""
+    data = np.genfromtxt(path, delimiter=",", names=True, dtype=float)
+    data = np.atleast_1d(data)
+    return {name: np.asarray(data[name]) for name in data.dtype.names}
+
+
+@dataclass
+class Point:
+    """One state point of a study: its folder, its edbd parameters and the effective config."""
+
+    study: str
+    name: str
+    dir: str
+    values: dict
+    parameters: dict
+    ensemble: int
+    state: str = ""
+    seeds: tuple = ()
+    states_dir: str = "results/states"
+    _config: dict = field(default=None, repr=False)
+    _scalars: dict = field(default=None, repr=False)
+
+    @property
+    def config(self):
+        """The full effective edbd config of the analysis (defaults included), from its provenance."""
+        if self._config is None:
+            with h5py.File(os.path.join(self.dir, "analysis.h5"), "r") as f:
+                text = f["provenance/config_yaml"][()]
+            self._config = yaml.safe_load(text.decode() if isinstance(text, bytes) else text)
+        return self._config
+
+    def param(self, key):
+        section, name = key.split(".")
+        return self.config[section][name]
+
+    @property
+    def sigma(self):
+        return 2.0 * float(self.param("system.radius"))
+
+    @property
+    def D0(self):
+        """Free translational diffusion coefficient of the scheme, as analysed (scalars file)."""
+        return self.scalar("D_t_long")[0] / self.scalar("D_t_long_over_D0")[0]
+
+    @property
+    def Dr0(self):
+        return self.scalar("D_r")[0] / self.scalar("D_r_over_Dr0")[0]
+
+    @property
+    def tau_t(self):
+        """tau_t = a^2 / D_0 (physics.md sec. 4)."""
+        return float(self.param("system.radius")) ** 2 / self.D0
+
+    def table(self, name):
+        return read_csv(os.path.join(self.dir, f"analysis.{name}.csv"))
+
+    def theory(self, curve):
+        return read_csv(os.path.join(self.dir, "theory", f"{curve}.csv"))
+
+    def scalar(self, name):
+        """(value, error) of a fitted scalar of analysis.h5 (NaN if the analysis has none)."""
+        if self._scalars is None:
+            self._scalars = {}
+            with h5py.File(os.path.join(self.dir, "analysis.h5"), "r") as f:
+                for key, item in f["scalars"].items():
+                    self._scalars[key] = (float(item.attrs["value"]), float(item.attrs["error"]))
+        return self._scalars.get(name, (math.nan, math.nan))
+
+    def column(self, table, name):
+        """(values, error) of a table column: the spread across the ensemble (_se) when there are
+        several systems, else the single system's own error estimate (_err, if any)."""
+        values = table[name]
+        se = table.get(name + "_se")
+        if se is not None and self.ensemble > 1:
+            return values, se
+        err = table.get(name + "_err")
+        return values, err
+
+    def equilibrated_states(self):
+        return [f"{self.states_dir}/{self.state}/seed-{s}/equilibrated.h5" for s in self.seeds]
+
+    def label(self, symbols=None):
+        symbols = symbols or SYMBOLS
+        return ", ".join(f"{symbols.get(k, k.split('.')[-1])} = {format_number(v)}" for k, v in self.values.items())
+
+
+SYMBOLS = {
+    "system.packing_fraction": r"$\phi$",
+    "system.radius": r"$a$",
+    "dynamics.friction": r"$\mu$",
+    "dynamics.impulse_angle": r"$g'$",
+    "dynamics.dt_t": r"$\Delta t_t$",
+    "dynamics.dt_r": r"$\Delta t_r$",
+    "produce.duration": r"$t_{run}$",
+}
+
+
+def format_number(v):
+    if isinstance(v, float):
+        return f"{v:g}"
+    return str(v)
+
+
+class Figure:
+    """The snakemake context of one figure script: its studies, reference data and outputs."""
+
+    def __init__(self, smk):
+        self.smk = smk
+        self.name = smk.params.figure
+        self.studies = {}
+        for study, meta in smk.params.studies.items():
+            self.studies[study] = [
+                Point(study, p["name"], p["dir"], p["values"], p["parameters"], meta["ensemble"],
+                      p["state"], tuple(meta["seeds"]), meta["states_dir"])
+                for p in meta["points"]
+            ]
+        self.theory_dir = smk.params.theory_dir
+        self.reference = edbd_reference.load_reference(smk.params.reference)
+        self.sources = []  # caption lines: the source of every reference or theory curve drawn
+
+    def points(self, study, **select):
+        """The points of a study, optionally only those whose values match, e.g. packing_fraction=[0.45]."""
+        out = []
+        for p in self.studies.get(study, []):
+            ok = True
+            for key, allowed in select.items():
+                value = p.parameters.get(key.replace("__", "."))
+                if value is None or not any(math.isclose(float(value), float(a), rel_tol=1e-9) for a in allowed):
+                    ok = False
+            if ok:
+                out.append(p)
+        return out
+
+    def global_theory(self, curve):
+        return read_csv(os.path.join(self.theory_dir, f"{curve}.csv"))
+
+    def cite(self, line):
+        if line not in self.sources:
+            self.sources.append(line)
+
+    def reference_curves(self, ax, quantity, x_quantity=None, transform=None, **conditions):
+        """Overlays every reference curve of this quantity (with matching conditions) on ax."""
+        curves = self.reference.curves(quantity, x_quantity=x_quantity, **conditions)
+        for c in curves:
+            x, y = np.asarray(c.x, float), np.asarray(c.y, float)
+            if transform:
+                x, y = transform(c, x, y)
+            yerr = None if c.y_err is None else np.asarray(c.y_err, float)
+            ax.errorbar(x, y, yerr=yerr, fmt="s", ms=3.5, mfc="none", lw=0.8, label=f"{c.label} ({c.source.short})")
+            self.cite(f"{c.label}: {c.source.citation}; {c.how_obtained}")
+        return curves
+
+    def save(self, fig, title, description, parameters=None, extra=()):
+        """Writes PNG, PDF and the caption file (parameters, ensemble size, sources)."""
+        out = self.smk.output
+        fig.savefig(out.png, dpi=150, bbox_inches="tight")
+        fig.savefig(out.pdf, bbox_inches="tight")
+        plt.close(fig)
+        lines = [f"{self.name}: {title}", "", description, ""]
+        lines.append("Studies and ensembles:")
+        for study, points in self.studies.items():
+            if not points:
+                continue
+            names = ", ".join(p.name for p in points)
+            lines.append(f"  {study}: {len(points)} points ({names}), {points[0].ensemble} independent systems each")
+        if parameters:
+            lines.append("Parameters: " + parameters)
+        lines += list(extra)
+        lines.append("Sources of the reference and theory curves:")
+        lines += [f"  - {s}" for s in self.sources] or ["  - none"]
+        with open(out.caption, "w") as f:
+            f.write("\n".join(lines) + "\n")
+
+
+def common_parameters(points, keys):
+    """'key = value' for the keys whose value is the same at every point (effective config)."""
+    parts = []
+    for key in keys:
+        values = {format_number(p.param(key)) for p in points}
+        if len(values) == 1:
+            parts.append(f"{key} = {values.pop()}")
+    return "; ".join(parts)
+
+
+STANDARD_KEYS = [
+    "system.n_particles",
+    "system.radius",
+    "system.mass",
+    "system.kT",
+    "system.inertia_factor",
+    "system.packing_fraction",
+    "dynamics.mode",
+    "dynamics.rule",
+    "dynamics.friction",
+    "dynamics.dt_t",
+    "dynamics.dt_r",
+    "produce.duration",
+]
+
+
+def errorband(ax, x, y, err, **kw):
+    line = ax.plot(x, y, **kw)[0]
+    if err is not None and np.any(err > 0):
+        ax.fill_between(x, y - err, y + err, color=line.get_color(), alpha=0.25, lw=0)
+    return line
+
+
+def grid(nrows, ncols, width=4.2, height=3.3):
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, height * nrows), squeeze=False)
+    return fig, axes
+
+
+def missing(ax, text):
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, fontsize=9, wrap=True)
+    ax.set_xticks([])
+    ax.set_yticks([])
