@@ -380,9 +380,11 @@ CorrelationSeries mean_series(const std::vector<const CorrelationSeries*>& serie
     }
     double var = 0.0;
     for (const auto* s : series) var += (s->mean[i] - out.mean[i]) * (s->mean[i] - out.mean[i]);
+    // A lag where a system has no error of its own (fewer than 2 origin groups) gets none either:
+    // the spread of a few systems alone would give accidental, far too large weights there.
     const double spread = series.size() > 1 ? std::sqrt(var / (m - 1.0) / m) : std::nan("");
     const double own = std::sqrt(propagated) / m;
-    out.se[i] = std::isfinite(spread) ? std::max(spread, std::isfinite(own) ? own : 0.0) : own;
+    out.se[i] = std::isfinite(own) && std::isfinite(spread) ? std::max(spread, own) : std::nan("");
     out.particle_se[i] = std::sqrt(particle) / m;
   }
   return out;
@@ -412,7 +414,10 @@ CorrelationResults ensemble_correlations(const std::vector<CorrelationResults>& 
     out.fs[k] = gather([k](const CorrelationResults& r) -> const CorrelationSeries& { return r.fs[k]; });
   out.fs_directional.clear();
   out.particles = 0;
-  for (std::size_t i = 0; i < out.groups.size(); ++i) out.groups[i] = used.size();
+  for (std::size_t i = 0; i < out.groups.size(); ++i) {
+    out.groups[i] = 0;
+    for (const auto* s : used) out.groups[i] += s->groups[i];  // origin groups of independent systems
+  }
   for (const auto* s : used) out.particles += s->particles;
   return out;
 }

@@ -121,7 +121,8 @@ CombinedEstimate combine_systems(const std::vector<Estimate>& systems);
 // (e) Ensemble of M independent systems of one state point (same lag bins, checked up to
 // rounding): the correlation functions averaged over the systems, each lag's standard error the
 // larger of the spread across the systems, sd / sqrt(M), and the systems' own errors propagated
-// through the mean; the systems count as the independent groups. `skip` leaves one system out.
+// through the mean (NaN where a system has none: fewer than 2 origin groups there); the groups
+// add up over the systems. `skip` leaves one system out.
 CorrelationResults ensemble_correlations(const std::vector<CorrelationResults>& systems,
                                          std::size_t skip = static_cast<std::size_t>(-1));
 

@@ -302,10 +302,11 @@ TEST_CASE("analysis: ensemble correlations average the systems and refuse differ
     const double expected = (systems[0].msd.mean[i] + systems[1].msd.mean[i] + systems[2].msd.mean[i]) / 3.0;
     CHECK(mean.msd.mean[i] == Approx(expected).epsilon(1e-14));
     CHECK(without_first.msd.mean[i] == Approx((systems[1].msd.mean[i] + systems[2].msd.mean[i]) / 2.0).epsilon(1e-14));
-    CHECK(mean.groups[i] == 3);
+    CHECK(mean.groups[i] == systems[0].groups[i] + systems[1].groups[i] + systems[2].groups[i]);
+    if (systems[0].groups[i] < 2) CHECK(std::isnan(mean.msd.se[i]));
     double var = 0.0;
     for (const auto& s : systems) var += std::pow(s.msd.mean[i] - expected, 2);
-    CHECK(mean.msd.se[i] >= std::sqrt(var / 2.0 / 3.0) * (1 - 1e-12));
+    if (systems[0].groups[i] >= 2) CHECK(mean.msd.se[i] >= std::sqrt(var / 2.0 / 3.0) * (1 - 1e-12));
   }
   systems.push_back(random_walk_system(rng, 20, 1.0, 12.0));  // another schedule
   CHECK_THROWS_WITH(analysis::ensemble_correlations(systems), Catch::Contains("lag bins"));

@@ -10,11 +10,25 @@
 import hashlib
 import itertools
 import math
+import os
 import shlex
+import sys
+
+from snakemake.exceptions import WorkflowError
 
 BIN = config["programs"]
 RESULTS = config.get("results", "results")
 REFERENCE = config.get("reference", "analysis/reference")
+
+# The reference folder is validated before anything runs: a malformed file stops the workflow
+# with one line naming the file and the field (analysis/reference/SCHEMA.md).
+sys.path.insert(0, os.path.join(workflow.basedir, "..", "analysis"))
+import edbd_reference
+
+try:
+    edbd_reference.load_reference(REFERENCE)
+except edbd_reference.ReferenceError as error:
+    raise WorkflowError(f"reference data: {error}")
 
 
 def program(name):

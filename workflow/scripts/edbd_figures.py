@@ -158,6 +158,13 @@ class Figure:
                 out.append(p)
         return out
 
+    def lange_points(self):
+        """Lange's standard system: the smooth series at phi = 0.45 and 0.494, or its two densest points."""
+        points = self.points("smooth_phi_series", system__packing_fraction=[0.45, 0.494])
+        if not points:
+            points = sorted(self.points("smooth_phi_series"), key=lambda p: p.param("system.packing_fraction"))[-2:]
+        return points
+
     def global_theory(self, curve):
         return read_csv(os.path.join(self.theory_dir, f"{curve}.csv"))
 

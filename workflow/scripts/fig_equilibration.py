@@ -5,9 +5,7 @@ import yaml
 from edbd_figures import Figure, grid
 
 F = Figure(snakemake)  # noqa: F821
-points = F.points("smooth_phi_series", system__packing_fraction=[0.45, 0.494])
-if not points:
-    points = sorted(F.points("smooth_phi_series"), key=lambda p: p.param("system.packing_fraction"))[-2:]
+points = F.lange_points()
 fig, ax = grid(1, 4, width=3.6)
 criteria = {}
 for p in points:

@@ -60,7 +60,9 @@ for col, (study, title) in enumerate(studies):
             F.cite(f"free-rotor plateau: {s.source.citation}; {s.how_obtained}")
         a.set(xscale="log", ylabel=r"$\langle P_2 \rangle$")
     elif kind == "energies":
-        a.set(xscale="log", yscale="log", ylabel="energy per particle")
+        # The y range of the simulated energies (the thesis's exponentials fall far below them).
+        lows = [min(p.table("energies")["translational"].min(), p.table("energies")["rotational"].min()) for p in points]
+        a.set(xscale="log", yscale="log", ylabel="energy per particle", ylim=(0.3 * max(min(lows), 1e-300), 2.0))
     else:
         a.axhline(1.0, color="grey", lw=0.5)
         a.set(xscale="log", ylabel=r"$T_{rot} / T_{tr}$")

@@ -2,9 +2,7 @@
 from edbd_figures import Figure, STANDARD_KEYS, common_parameters, errorband, grid, missing
 
 F = Figure(snakemake)  # noqa: F821
-points = F.points("smooth_phi_series", system__packing_fraction=[0.45, 0.494])
-if not points:  # the densest points configured
-    points = sorted(F.points("smooth_phi_series"), key=lambda p: p.param("system.packing_fraction"))[-2:]
+points = F.lange_points()
 fig, ax = grid(1, 2, width=5)
 for shift, p in enumerate(points):
     phi = p.param("system.packing_fraction")
