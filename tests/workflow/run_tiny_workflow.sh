@@ -31,7 +31,11 @@ if grep -q ',FAIL$' "$out/checks/validation.csv"; then fail "a validation check 
 checks=$(($(wc -l < "$out/checks/validation.csv") - 1))
 [ "$checks" -ge 3 ] || fail "only $checks validation checks"
 echo "workflow test: $checks key-number checks passed:"
-cut -d, -f1,4,6,8 "$out/checks/validation.csv" | sed 's/^/  /'
+/usr/bin/python3 -c '
+import csv, sys
+for r in csv.DictReader(open(sys.argv[1])):
+    print("  %s: %s: %.5g +- %.2g, expected %.5g" % (r["result"], r["check"], float(r["measured"]),
+          float(r["standard_error"]), float(r["expected"])))' "$out/checks/validation.csv"
 
 run -n > "$out/second-run.log" 2>&1 || fail "dry run after the first run failed"
 grep -q "Nothing to be done" "$out/second-run.log" || { cat "$out/second-run.log" >&2; fail "a second run would redo jobs"; }
@@ -42,7 +46,7 @@ echo "workflow test: a second run has nothing to do"
 import sys, yaml
 c = yaml.safe_load(open("config/tiny.yaml"))
 c["studies"]["newtonian_coulomb"]["vary"]["dynamics.friction"].append(0.3)
-yaml.safe_dump(c, open(sys.argv[1], "w"))' "$out/extended.yaml"
+yaml.safe_dump(c, open(sys.argv[1], "w"), sort_keys=False)' "$out/extended.yaml"
 snakemake -n -j2 --configfile "$out/extended.yaml" --config "results=$out" "programs=$programs" > "$out/extended.log" 2>&1 \
   || { cat "$out/extended.log" >&2; fail "dry run of the extended config failed"; }
 count() { awk -v r="$1" '$1 == r {print $2}' "$out/extended.log" | head -1; }
