@@ -56,3 +56,17 @@ done
 [ "$(count produce)" = "2" ] || fail "expected 2 new production runs (2 seeds), got '$(count produce)'"
 [ "$(count analyse)" = "1" ] || fail "expected 1 new analysis, got '$(count analyse)'"
 echo "workflow test: a new friction value runs only its branch ($(count produce) productions, $(count analyse) analysis)"
+
+# Production in 3 checkpointed segments (batch wall-time limits) gives the same analysis, number
+# for number, as one job.
+point=free_particle/packing_fraction-0.05
+snakemake "$out/segmented/$point/analysis.h5" -j2 --configfile config/tiny.yaml \
+  --config "results=$out/segmented" "programs=$programs" segments=3 > "$out/segmented.log" 2>&1 || { tail -30 "$out/segmented.log" >&2; fail "segmented run failed"; }
+ls "$out/segmented/$point/seed-1/segment-2.done" > /dev/null || fail "no segment markers"
+/usr/bin/python3 -c '
+import sys, h5py
+a, b = (h5py.File(p, "r")["scalars"] for p in sys.argv[1:3])
+diff = [k for k in a if a[k].attrs["value"] != b[k].attrs["value"] and a[k].attrs["value"] == a[k].attrs["value"]]
+sys.exit(f"segmented production changes {diff}" if diff else 0)' "$out/$point/analysis.h5" "$out/segmented/$point/analysis.h5" \
+  || fail "segmented and single-job production differ"
+echo "workflow test: production in 3 segments gives bitwise the same analysis as one job"

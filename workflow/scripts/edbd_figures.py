@@ -240,7 +240,8 @@ def errorband(ax, x, y, err, **kw):
 
 
 def grid(nrows, ncols, width=4.2, height=3.3):
-    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, height * nrows), squeeze=False)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, height * nrows), squeeze=False,
+                             constrained_layout=True)
     return fig, axes
 
 
