@@ -70,3 +70,34 @@ diff = [k for k in a if a[k].attrs["value"] != b[k].attrs["value"] and a[k].attr
 sys.exit(f"segmented production changes {diff}" if diff else 0)' "$out/$point/analysis.h5" "$out/segmented/$point/analysis.h5" \
   || fail "segmented and single-job production differ"
 echo "workflow test: production in 3 segments gives bitwise the same analysis as one job"
+
+# A curve dropped into the reference folder is overlaid and cited (a synthetic test fixture in a
+# copy of the folder, never real data); a malformed one stops the workflow with one line naming
+# the file and the field.
+ref="$out/reference" bad="$out/reference-bad"
+cp -r analysis/reference "$ref"
+/usr/bin/python3 -c '
+import sys, yaml
+path, bad = sys.argv[1], sys.argv[2]
+c = yaml.safe_load(open(path))
+c["curves"] = [{"id": "fixture", "quantity": "D_t_long_over_D0", "x_quantity": "packing_fraction",
+                "label": "TEST FIXTURE (synthetic)", "units": {"x": "dimensionless", "y": "dimensionless"},
+                "conditions": {}, "origin": "digitised", "how_obtained": "synthetic workflow test fixture",
+                "x": [0.1, 0.3], "y": [0.8, 0.5]}]
+yaml.safe_dump(c, open(path, "w"), sort_keys=False)
+c["curves"][0]["y"] = [0.8]
+yaml.safe_dump(c, open(bad, "w"), sort_keys=False)' "$ref/lange_2009.yaml" "$out/bad_lange.yaml"
+snakemake "$out/figures/fig4_16_translational_diffusion.txt" -j2 --configfile config/tiny.yaml \
+  --config "results=$out" "programs=$programs" "reference=$ref" > "$out/reference.log" 2>&1 \
+  || { tail -30 "$out/reference.log" >&2; fail "figure with a dropped-in reference curve failed"; }
+grep -q "TEST FIXTURE (synthetic): E. Lange" "$out/figures/fig4_16_translational_diffusion.txt" \
+  || fail "the dropped-in curve is not cited in the caption"
+if grep -q "No matching curve data of Lange" "$out/figures/fig4_16_translational_diffusion.txt"; then
+  fail "the caption says no Lange curve although one was drawn"
+fi
+cp -r analysis/reference "$bad" && cp "$out/bad_lange.yaml" "$bad/lange_2009.yaml"
+if snakemake -n --configfile config/tiny.yaml --config "results=$out" "programs=$programs" "reference=$bad" \
+  > "$out/reference-bad.log" 2>&1; then fail "a malformed reference file was accepted"; fi
+grep -q "reference-bad/lange_2009.yaml: curves\[0\].y: " "$out/reference-bad.log" \
+  || { cat "$out/reference-bad.log" >&2; fail "the malformed file's error does not name the file and the field"; }
+echo "workflow test: dropped-in reference curve drawn and cited; malformed file: $(grep -o 'lange_2009.yaml: curves.*' "$out/reference-bad.log" | head -1)"

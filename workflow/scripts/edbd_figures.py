@@ -144,6 +144,7 @@ class Figure:
         self.theory_dir = smk.params.theory_dir
         self.reference = edbd_reference.load_reference(smk.params.reference)
         self.sources = []  # caption lines: the source of every reference or theory curve drawn
+        self.drawn = set()  # keys of the reference sources whose curves were drawn
 
     def points(self, study, **select):
         """The points of a study, optionally only those whose values match, e.g. packing_fraction=[0.45]."""
@@ -182,7 +183,16 @@ class Figure:
             yerr = None if c.y_err is None else np.asarray(c.y_err, float)
             ax.errorbar(x, y, yerr=yerr, fmt="s", ms=3.5, mfc="none", lw=0.8, label=f"{c.label} ({c.source.short})")
             self.cite(f"{c.label}: {c.source.citation}; {c.how_obtained}")
+            self.drawn.add(c.source.key)
         return curves
+
+    def absent(self, keys=("Lange et al. 2009", "Tomilov et al. 2012", "Schuetter et al. 2017")):
+        """Caption lines naming the reference sources of which no curve could be drawn."""
+        missing = [k for k in keys if k not in self.drawn]
+        if not missing:
+            return []
+        return [f"No matching curve data of {', '.join(missing)} in the reference folder, so none drawn "
+                "(analysis/README.md: how to add digitised or author-provided curves)."]
 
     def save(self, fig, title, description, parameters=None, extra=()):
         """Writes PNG, PDF and the caption file (parameters, ensemble size, sources)."""

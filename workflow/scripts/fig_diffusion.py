@@ -55,14 +55,10 @@ else:
     a.set(ylabel=r"$D_r / D_{r,0}$")
 a.set(xlabel=r"packing fraction $\phi$", xlim=(0, 0.52), title=f"{kind} diffusion against packing fraction")
 a.legend(fontsize=6)
-missing_sources = [k for k in ("Lange et al. 2009", "Tomilov et al. 2012", "Schuetter et al. 2017")
-                   if not any(k in s for s in F.sources)]
-extra = [f"No curve data of {', '.join(missing_sources)} in the reference folder: not drawn (see analysis/README.md "
-         "to add digitised or author-provided curves)."] if missing_sources else []
 F.save(fig, f"{kind} diffusion against phi",
        ("Long-time (fit of the MSD's last decade) and short-time (first redraw intervals) translational diffusion "
         "coefficients, normalised by D_0 = kT dt_t/(2m)," if kind == "translational" else
         "Rotational diffusion coefficient from the decay of <P_2>, normalised by D_r,0 = kT dt_r/(2I),")
        + " for smooth and rough (Coulomb) Brownian hard spheres without hydrodynamic interactions.",
        common_parameters(everything, ["system.n_particles", "system.radius", "dynamics.dt_t", "dynamics.dt_r",
-                                      "produce.duration"]), extra)
+                                      "produce.duration"]), F.absent())

@@ -31,5 +31,5 @@ for a in ax[0]:
 F.save(fig, "dynamics of Lange's standard system",
        "Self-intermediate scattering function at k sigma = 7 (the S(k) peak) and MSD of smooth Brownian hard spheres "
        "near freezing, against the free particle; the slowing down is the cage effect. Lange et al. 2009 curves are "
-       "overlaid when present in the reference folder (not available here).",
-       common_parameters(points, STANDARD_KEYS))
+       "overlaid when present in the reference folder.",
+       common_parameters(points, STANDARD_KEYS), F.absent(("Lange et al. 2009",)))

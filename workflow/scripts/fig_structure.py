@@ -33,6 +33,6 @@ for a in ax[0]:
 F.cite("Percus-Yevick (Wertheim's c(r)) and Verlet-Weis corrected g(r), S(k): shared/reference sec. 3 (edbd-theory --curve rdf, structure-factor)")
 F.save(fig, "structure of Lange's standard system",
        "Radial distribution function g(r) and structure factor S(k) (FFT on the grid, shell averages) of smooth Brownian "
-       "hard spheres against Percus-Yevick and Verlet-Weis; Lange et al. 2009 curves are overlaid when their files are "
-       "in the reference folder (not available here).",
-       common_parameters(points, STANDARD_KEYS))
+       "hard spheres against Percus-Yevick and Verlet-Weis; Lange et al. 2009 curves are overlaid when present in the "
+       "reference folder.",
+       common_parameters(points, STANDARD_KEYS), F.absent(("Lange et al. 2009",)))
