@@ -18,6 +18,7 @@ defaults:
   equilibrate.check_interval: 100
   produce.n_origins: 8
   produce.frames_per_decade: 10
+  analyse.fft_grid: 128
   run.progress_interval_s: 300
   run.checkpoint_interval_s: 900
 

@@ -17,6 +17,7 @@ defaults:
   equilibrate.check_interval: 20
   produce.n_origins: 4
   produce.frames_per_decade: 10
+  analyse.fft_grid: 128
   run.progress_interval_s: 60
   run.checkpoint_interval_s: 300
 

@@ -57,6 +57,28 @@ done
 [ "$(count analyse)" = "1" ] || fail "expected 1 new analysis, got '$(count analyse)'"
 echo "workflow test: a new friction value runs only its branch ($(count produce) productions, $(count analyse) analysis)"
 
+# An analysis parameter reruns analyses (and what follows) but no simulation; a progress interval
+# reruns nothing.
+/usr/bin/python3 -c '
+import sys, yaml
+c = yaml.safe_load(open("config/tiny.yaml"))
+c["defaults"]["analyse.rdf_bin_sigma"] = 0.03
+yaml.safe_dump(c, open(sys.argv[1], "w"), sort_keys=False)
+c = yaml.safe_load(open("config/tiny.yaml"))
+c["defaults"]["run.progress_interval_s"] = 7
+yaml.safe_dump(c, open(sys.argv[2], "w"), sort_keys=False)' "$out/analysis-change.yaml" "$out/progress-change.yaml"
+snakemake -n -j2 --configfile "$out/analysis-change.yaml" --config "results=$out" "programs=$programs" > "$out/extended.log" 2>&1 \
+  || { cat "$out/extended.log" >&2; fail "dry run of the analysis change failed"; }
+for r in init equilibrate produce; do
+  [ -z "$(count $r)" ] || fail "an analysis parameter reruns $r ($(count $r) jobs)"
+done
+[ -n "$(count analyse)" ] || fail "an analysis parameter reruns no analysis"
+snakemake -n -j2 --configfile "$out/progress-change.yaml" --config "results=$out" "programs=$programs" > "$out/progress.log" 2>&1 \
+  || { cat "$out/progress.log" >&2; fail "dry run of the progress change failed"; }
+grep -q "Nothing to be done" "$out/progress.log" || { cat "$out/progress.log" >&2; fail "a progress interval reruns jobs"; }
+snakemake -n -j2 --configfile config/tiny.yaml --config "results=$out" "programs=$programs" > /dev/null 2>&1  # settings file back
+echo "workflow test: an analysis parameter reruns $(count analyse) analyses and no simulation; a progress interval nothing"
+
 # Production in 3 checkpointed segments (batch wall-time limits) gives the same analysis, number
 # for number, as one job.
 point=free_particle/packing_fraction-0.05

@@ -17,6 +17,10 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 BIN = config["programs"]
+# Settings that do not change any result (progress lines, checkpoint intervals) are taken from the
+# defaults and reach the programs through one settings file (RUN_SETTINGS), not through params or
+# the points' parameters: changing them reruns nothing.
+RUN_SETTINGS_KEYS = ("run.progress_interval_s", "run.checkpoint_interval_s")
 RESULTS = config.get("results", "results")
 REFERENCE = config.get("reference", "analysis/reference")
 
@@ -91,7 +95,7 @@ def build_studies():
         for name, values in named:
             if name in points:
                 raise ValueError(f"config: study {study}: two points are both named {name}")
-            parameters = {**base, **values}
+            parameters = {k: v for k, v in {**base, **values}.items() if k not in RUN_SETTINGS_KEYS}
             points[name] = {
                 "name": name,
                 "values": values,
@@ -132,16 +136,49 @@ def point(wildcards):
     return STUDIES[wildcards.study]["points"][wildcards.point]
 
 
-def as_sets(parameters):
-    return " ".join(shlex.quote(f"--set={k}={format_value(v)}") for k, v in sorted(parameters.items()))
+RUN_SETTINGS = f"{RESULTS}/run-settings.yaml"
+
+
+def write_run_settings():
+    settings = {k.split(".")[1]: v for k, v in config["defaults"].items() if k in RUN_SETTINGS_KEYS}
+    lines = ["# Written by the workflow from the config's defaults; changing it reruns nothing.", "run:"]
+    lines += [f"  {k}: {format_value(v)}" for k, v in sorted(settings.items())] or ["  {}"]
+    text = "\n".join(lines) + "\n"
+    old = open(RUN_SETTINGS).read() if os.path.exists(RUN_SETTINGS) else None
+    if old != text:
+        os.makedirs(os.path.dirname(RUN_SETTINGS) or ".", exist_ok=True)
+        with open(RUN_SETTINGS + ".tmp", "w") as f:
+            f.write(text)
+        os.replace(RUN_SETTINGS + ".tmp", RUN_SETTINGS)
+
+
+write_run_settings()
+
+# The config sections each program's results depend on (init and equilibrate: state_parameters).
+STAGE_SECTIONS = {
+    "produce": ("system.", "dynamics.", "produce.", "run."),
+    "analyse": ("system.", "dynamics.", "produce.", "analyse.", "run."),
+    "theory": ("system.", "dynamics.", "produce.", "analyse.", "run."),
+}
+
+
+def as_sets(parameters, sections=None):
+    """The --set options of these parameters (only the given sections), the run settings file first."""
+    chosen = {
+        k: v
+        for k, v in sorted(parameters.items())
+        if k not in RUN_SETTINGS_KEYS and (sections is None or k.startswith(sections))
+    }
+    sets = " ".join(shlex.quote(f"--set={k}={format_value(v)}") for k, v in chosen.items())
+    return f"--config {shlex.quote(RUN_SETTINGS)} {sets}"
 
 
 def state_sets(wildcards):
     return as_sets(STATES[wildcards.state])
 
 
-def point_sets(wildcards):
-    return as_sets(point(wildcards)["parameters"])
+def stage_sets(stage):
+    return lambda wildcards: as_sets(point(wildcards)["parameters"], STAGE_SECTIONS[stage])
 
 
 def trajectories(study, name):

@@ -67,7 +67,7 @@ rule produce_segment:
     wildcard_constraints:
         k="[0-9]+",
     params:
-        sets=point_sets,
+        sets=stage_sets("produce"),
         trajectory=lambda wc: f"{RESULTS}/{wc.study}/{wc.point}/seed-{wc.seed}/trajectory.h5md",
         resume=lambda wc: "--resume" if int(wc.k) > 1 else "",
         stop=lambda wc: repr(production_duration(wc) * int(wc.k) / SEGMENTS),
@@ -88,7 +88,7 @@ rule produce:
     output:
         f"{RESULTS}/{{study}}/{{point}}/seed-{{seed}}/trajectory.h5md",
     params:
-        sets=point_sets,
+        sets=stage_sets("produce"),
         resume="--resume" if SEGMENTS > 1 else "",
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/seed-{{seed}}/produce-{SEGMENTS}.log",
@@ -106,7 +106,7 @@ rule analyse:
     output:
         multiext(f"{RESULTS}/{{study}}/{{point}}/analysis", ".h5", *[f".{t}.csv" for t in ANALYSIS_TABLES]),
     params:
-        sets=point_sets,
+        sets=stage_sets("analyse"),
         seed=config["seed"],
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/analyse.log",
@@ -124,7 +124,7 @@ rule theory_point:
     output:
         f"{RESULTS}/{{study}}/{{point}}/theory/{{curve}}.csv",
     params:
-        sets=point_sets,
+        sets=stage_sets("theory"),
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
     resources:
