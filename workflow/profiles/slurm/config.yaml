@@ -1,5 +1,6 @@
-# Snakemake 7 profile for SLURM clusters (generic --cluster submission with sbatch; it supports
-# job groups, which the native --slurm executor of Snakemake 7 does not).
+# Snakemake 7 profile for SLURM clusters: generic --cluster submission with sbatch. (The native
+# --slurm executor of Snakemake 7.19+ runs the jobs of a group one after another while sizing the
+# group's wall time as if they ran in parallel: snakemake/snakemake issue 2060.)
 #
 #   export EDBD_SBATCH="--account=<account> --partition=<partition>"   # site options, may be empty
 #   snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml
