@@ -194,13 +194,23 @@ class Figure:
         return [f"No matching curve data of {', '.join(missing)} in the reference folder, so none drawn "
                 "(analysis/README.md: how to add digitised or author-provided curves)."]
 
+    def versions(self):
+        """The edbd versions (git describe) of the analyses behind this figure."""
+        found = set()
+        for points in self.studies.values():
+            for p in points:
+                with h5py.File(os.path.join(p.dir, "analysis.h5"), "r") as f:
+                    found.add(str(f["provenance"].attrs["version"]))
+        return ", ".join(sorted(found)) or "unknown"
+
     def save(self, fig, title, description, parameters=None, extra=()):
-        """Writes PNG, PDF and the caption file (parameters, ensemble size, sources)."""
+        """Writes PNG, PDF and the caption file (parameters, ensemble size, sources, versions)."""
         out = self.smk.output
-        fig.savefig(out.png, dpi=150, bbox_inches="tight")
-        fig.savefig(out.pdf, bbox_inches="tight")
+        software = f"edbd {self.versions()} (workflow figure {self.name})"
+        fig.savefig(out.png, dpi=150, bbox_inches="tight", metadata={"Software": software})
+        fig.savefig(out.pdf, bbox_inches="tight", metadata={"Creator": software})
         plt.close(fig)
-        lines = [f"{self.name}: {title}", "", description, ""]
+        lines = [f"{self.name}: {title}", "", description, "", f"Made with {software}."]
         lines.append("Studies and ensembles:")
         for study, points in self.studies.items():
             if not points:
