@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libhdf5-dev libfftw3-dev libgsl-dev
   catch2 libcli11-dev libyaml-cpp-dev
-  snakemake python3-matplotlib python3-numpy python3-h5py python3-scipy python3-yaml python3-mdanalysis
+  snakemake python3-matplotlib python3-numpy python3-h5py python3-scipy python3-yaml python3-jsonschema python3-mdanalysis
 )
 missing=()
 for p in "${packages[@]}"; do
