@@ -48,33 +48,43 @@ struct FrameData {
 
 }  // namespace
 
-int produce(const cli::Invocation& invocation, double stop_after) {
+int produce(const cli::Invocation& invocation, double stop_after, bool restart) {
   const cli::Config& config = invocation.config;
   const std::filesystem::path output = invocation.output;
   const std::filesystem::path partial = output.string() + ".partial";
   if (!(stop_after > 0.0)) throw cli::UsageError("--stop-after must be > 0");
   io::check_output_writable(output);
   Checkpointer checkpointer(checkpoint_path(output), config.run.checkpoint_interval_s);
-  if (invocation.resume && std::filesystem::exists(output) && !std::filesystem::exists(partial)) {
+  bool resume = invocation.resume;
+  if (restart && !resume && std::filesystem::exists(checkpointer.path())) {
+    try {
+      read_checkpoint(invocation, checkpointer.path());
+      resume = true;
+    } catch (const std::exception& e) {
+      invocation.log() << invocation.program << ": --restart: not continuing " << checkpointer.path().string()
+                       << " (" << e.what() << "); starting from the input\n";
+    }
+  }
+  if (resume && std::filesystem::exists(output) && !std::filesystem::exists(partial)) {
     // Killed between the final rename and the removal of the checkpoint: the run is complete.
     checkpointer.remove();
     invocation.log() << invocation.program << ": " << output.string() << " is already complete\n";
     return 0;
   }
-  const io::StateFile start = invocation.resume ? read_checkpoint(invocation, checkpointer.path())
+  const io::StateFile start = resume ? read_checkpoint(invocation, checkpointer.path())
                                                 : read_input_state(invocation);
   const SimulationOptions options = cli::simulation_options(config);
   Simulation sim = start_engine(start, options);
   const io::Provenance prov = provenance(invocation);
   const bool brownian = std::isfinite(options.translational_redraw_interval);
-  const double t_start = invocation.resume ? start.observables.at("start_time") : sim.time();
+  const double t_start = resume ? start.observables.at("start_time") : sim.time();
   const std::vector<double> times = production_frame_times(config.produce, t_start);
   const double n = static_cast<double>(sim.size());
 
   std::size_t frame = 0;
   double virial_start = sim.counters().virial;
   std::optional<io::H5mdWriter> writer;
-  if (invocation.resume) {
+  if (resume) {
     frame = static_cast<std::size_t>(start.observables.at("frames_written"));
     virial_start = start.observables.at("virial_start");
     writer.emplace(io::H5mdWriter::reopen(partial, frame));

@@ -61,7 +61,11 @@ int equilibrate(const cli::Invocation& invocation);
 // stop_after: production time after which the run writes its checkpoint and exits with status 0
 // (a segment for a batch job's wall-time limit); --resume continues it, and the trajectory is
 // bitwise that of an uninterrupted run. Infinity = run to the end.
-int produce(const cli::Invocation& invocation, double stop_after = std::numeric_limits<double>::infinity());
+// restart (a batch job that may be a retry): continue from the output's checkpoint when it is one
+// of this program, config and seed, else start from the input (a checkpoint of another config,
+// left by an earlier attempt, is then replaced).
+int produce(const cli::Invocation& invocation, double stop_after = std::numeric_limits<double>::infinity(),
+            bool restart = false);
 
 // Stage 4: analysis of one or several trajectories of the same state point (ensemble mode):
 // energies, MSD, <P1>, <P2>, F_s, alpha_2, g(r), S(k), pressure, Q6 and the fitted D_t, D_r;

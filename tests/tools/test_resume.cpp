@@ -277,3 +277,39 @@ TEST_CASE("edbd-produce in --stop-after segments gives the uninterrupted traject
   check_one_error_line(r, "edbd-produce");
   CHECK_FALSE(fs::exists(work / "bad.h5md.partial"));
 }
+
+TEST_CASE("edbd-produce --restart continues its own checkpoint and replaces one of another config",
+          "[tools][resume][produce][restart]") {
+  TempDir work("restart-produce");
+  const fs::path a = work / "a.h5", b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "t.h5md";
+  REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
+  REQUIRE(run(equilibrate_program, stage_args(a, b), work.path()).status == 0);
+  REQUIRE(run(produce_program, stage_args(b, ref_out), work.path()).status == 0);
+  const auto with = [&](std::vector<std::string> args, std::initializer_list<std::string> extra) {
+    args.insert(args.end(), extra);
+    return args;
+  };
+  // A first attempt that ended (wall-time limit) at production time 60, then a retry.
+  REQUIRE(run(produce_program, with(stage_args(b, out), {"--stop-after", "60"}), work.path()).status == 0);
+  REQUIRE(fs::exists(checkpoint_of(out)));
+  Result r = run(produce_program, with(stage_args(b, out), {"--restart"}), work.path());
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  check_same_trajectory(ref_out, out);
+  // A checkpoint left by an attempt under another config is not continued: the retry starts afresh.
+  fs::remove(out);
+  REQUIRE(run(produce_program, with(stage_args(b, out), {"--set", "dynamics.friction=0.4", "--stop-after", "40"}), work.path()).status == 0);
+  REQUIRE(fs::exists(checkpoint_of(out)));
+  const std::vector<std::string> loud = [&] {
+    std::vector<std::string> v = stage_args(b, out);
+    v.erase(std::find(v.begin(), v.end(), "-q"));
+    v.push_back("--restart");
+    return v;
+  }();
+  r = run(produce_program, loud, work.path());
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("--restart: not continuing") != std::string::npos);
+  check_same_trajectory(ref_out, out);
+  CHECK_FALSE(fs::exists(checkpoint_of(out)));
+}

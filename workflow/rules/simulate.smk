@@ -69,7 +69,9 @@ rule produce_segment:
     params:
         sets=stage_sets("produce"),
         trajectory=lambda wc: f"{RESULTS}/{wc.study}/{wc.point}/seed-{wc.seed}/trajectory.h5md",
-        resume=lambda wc: "--resume" if int(wc.k) > 1 else "",
+        # A retry (--restart-times) of segment 1 continues its own checkpoint; later segments
+        # must continue the one before.
+        resume=lambda wc: "--resume" if int(wc.k) > 1 else "--restart",
         stop=lambda wc: repr(production_duration(wc) * int(wc.k) / SEGMENTS),
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/seed-{{seed}}/produce-{{k}}.log",
@@ -89,7 +91,7 @@ rule produce:
         f"{RESULTS}/{{study}}/{{point}}/seed-{{seed}}/trajectory.h5md",
     params:
         sets=stage_sets("produce"),
-        resume="--resume" if SEGMENTS > 1 else "",
+        resume="--resume" if SEGMENTS > 1 else "--restart",
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/seed-{{seed}}/produce-{SEGMENTS}.log",
     resources:
