@@ -243,13 +243,23 @@ TEST_CASE("resuming (--resume) with another config or seed than the checkpoint i
   }
 }
 
+namespace {
+
+// Init and equilibrate into `equilibrated` (work/a.h5 on the way), then an uninterrupted
+// production into `reference`.
+void equilibrated_and_reference(const fs::path& work, const fs::path& equilibrated, const fs::path& reference) {
+  REQUIRE(run(init_program, stage_args({}, work / "a.h5"), work).status == 0);
+  REQUIRE(run(equilibrate_program, stage_args(work / "a.h5", equilibrated), work).status == 0);
+  REQUIRE(run(produce_program, stage_args(equilibrated, reference), work).status == 0);
+}
+
+}  // namespace
+
 TEST_CASE("edbd-produce in --stop-after segments gives the uninterrupted trajectory bitwise",
           "[tools][resume][produce][segments]") {
   TempDir work("segments-produce");
-  const fs::path a = work / "a.h5", b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "seg.h5md";
-  REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
-  REQUIRE(run(equilibrate_program, stage_args(a, b), work.path()).status == 0);
-  REQUIRE(run(produce_program, stage_args(b, ref_out), work.path()).status == 0);
+  const fs::path b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "seg.h5md";
+  equilibrated_and_reference(work.path(), b, ref_out);
   // Three segments of a 150-long production: to 40, to 100 (resumed), then to the end (resumed).
   for (const char* stop : {"40", "100"}) {
     std::vector<std::string> args = stage_args(b, out);
@@ -281,10 +291,8 @@ TEST_CASE("edbd-produce in --stop-after segments gives the uninterrupted traject
 TEST_CASE("edbd-produce --restart continues its own checkpoint and replaces one of another config",
           "[tools][resume][produce][restart]") {
   TempDir work("restart-produce");
-  const fs::path a = work / "a.h5", b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "t.h5md";
-  REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
-  REQUIRE(run(equilibrate_program, stage_args(a, b), work.path()).status == 0);
-  REQUIRE(run(produce_program, stage_args(b, ref_out), work.path()).status == 0);
+  const fs::path b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "t.h5md";
+  equilibrated_and_reference(work.path(), b, ref_out);
   const auto with = [&](std::vector<std::string> args, std::initializer_list<std::string> extra) {
     args.insert(args.end(), extra);
     return args;
