@@ -74,6 +74,10 @@ def state_name(parameters):
 def build_studies():
     studies = {}
     for study, spec in config["studies"].items():
+        local = [k for k in RUN_SETTINGS_KEYS if k in spec.get("parameters", {})]
+        local += [k for p in spec.get("points", []) for k in RUN_SETTINGS_KEYS if k in p]
+        if local:
+            raise ValueError(f"config: study {study}: {local[0]} belongs in defaults (one run settings file)")
         base = {**config["defaults"], **spec.get("parameters", {})}
         variations = []
         keys = list(spec.get("vary", {}))
@@ -105,7 +109,6 @@ def build_studies():
             }
         studies[study] = {
             "name": study,
-            "description": spec.get("description", ""),
             "ensemble": spec.get("ensemble", config["ensemble"]),
             "points": points,
         }
@@ -121,15 +124,6 @@ for _study in STUDIES.values():
 
 def seeds(study):
     return [config["seed"] + s for s in range(STUDIES[study]["ensemble"])]
-
-
-def state_seeds(state):
-    """Every seed any point of this state needs."""
-    needed = set()
-    for study in STUDIES.values():
-        if any(p["state"] == state for p in study["points"].values()):
-            needed.update(seeds(study["name"]))
-    return sorted(needed)
 
 
 def point(wildcards):
@@ -167,7 +161,7 @@ def as_sets(parameters, sections=None):
     chosen = {
         k: v
         for k, v in sorted(parameters.items())
-        if k not in RUN_SETTINGS_KEYS and (sections is None or k.startswith(sections))
+        if sections is None or k.startswith(sections)
     }
     sets = " ".join(shlex.quote(f"--set={k}={format_value(v)}") for k, v in chosen.items())
     return f"--config {shlex.quote(RUN_SETTINGS)} {sets}"

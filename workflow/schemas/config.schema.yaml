@@ -51,7 +51,7 @@ properties:
       type: object
       additionalProperties: false
       properties:
-        description: {type: string}
+        description: {type: string, description: free text for the reader of the config}
         ensemble: {type: integer, minimum: 1, description: overrides the global ensemble size}
         parameters:
           $ref: "#/definitions/edbd_parameters"

@@ -70,10 +70,6 @@ class Point:
         return self.scalar("D_t_long")[0] / self.scalar("D_t_long_over_D0")[0]
 
     @property
-    def Dr0(self):
-        return self.scalar("D_r")[0] / self.scalar("D_r_over_Dr0")[0]
-
-    @property
     def tau_t(self):
         """tau_t = a^2 / D_0 (physics.md sec. 4)."""
         return float(self.param("system.radius")) ** 2 / self.D0
@@ -106,9 +102,20 @@ class Point:
     def equilibrated_states(self):
         return [f"{self.states_dir}/{self.state}/seed-{s}/equilibrated.h5" for s in self.seeds]
 
-    def label(self, symbols=None):
-        symbols = symbols or SYMBOLS
-        return ", ".join(f"{symbols.get(k, k.split('.')[-1])} = {format_number(v)}" for k, v in self.values.items())
+    def label(self):
+        return ", ".join(f"{SYMBOLS.get(k, k.split('.')[-1])} = {format_number(v)}" for k, v in self.values.items())
+
+
+def study_points(studies):
+    """The Points of each study from the workflow's study metadata (rules/common.smk study_metadata)."""
+    return {
+        study: [
+            Point(study, p["name"], p["dir"], p["values"], p["parameters"], meta["ensemble"], p["state"],
+                  tuple(meta["seeds"]), meta["states_dir"])
+            for p in meta["points"]
+        ]
+        for study, meta in studies.items()
+    }
 
 
 SYMBOLS = {
@@ -134,13 +141,7 @@ class Figure:
     def __init__(self, smk):
         self.smk = smk
         self.name = smk.params.figure
-        self.studies = {}
-        for study, meta in smk.params.studies.items():
-            self.studies[study] = [
-                Point(study, p["name"], p["dir"], p["values"], p["parameters"], meta["ensemble"],
-                      p["state"], tuple(meta["seeds"]), meta["states_dir"])
-                for p in meta["points"]
-            ]
+        self.studies = study_points(smk.params.studies)
         self.theory_dir = smk.params.theory_dir
         self.reference = edbd_reference.load_reference(smk.params.reference)
         self.sources = []  # caption lines: the source of every reference or theory curve drawn
@@ -173,13 +174,11 @@ class Figure:
         if line not in self.sources:
             self.sources.append(line)
 
-    def reference_curves(self, ax, quantity, x_quantity=None, transform=None, **conditions):
+    def reference_curves(self, ax, quantity, x_quantity=None, **conditions):
         """Overlays every reference curve of this quantity (with matching conditions) on ax."""
         curves = self.reference.curves(quantity, x_quantity=x_quantity, **conditions)
         for c in curves:
             x, y = np.asarray(c.x, float), np.asarray(c.y, float)
-            if transform:
-                x, y = transform(c, x, y)
             yerr = None if c.y_err is None else np.asarray(c.y_err, float)
             ax.errorbar(x, y, yerr=yerr, fmt="s", ms=3.5, mfc="none", lw=0.8, label=f"{c.label} ({c.source.short})")
             self.cite(f"{c.label}: {c.source.citation}; {c.how_obtained}")

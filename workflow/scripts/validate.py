@@ -13,7 +13,7 @@ import sys
 import numpy as np
 from scipy import stats
 
-from edbd_figures import Point, read_csv
+from edbd_figures import read_csv, study_points
 
 smk = snakemake  # noqa: F821
 eos = read_csv(smk.input.theory)
@@ -32,8 +32,7 @@ def check(name, p, scalar, expected, allowance=0.0, k=None):
     rows.append([name, p.study, p.name, value, error, expected, tolerance, "pass" if ok else "FAIL"])
 
 
-points = {s: [Point(s, q["name"], q["dir"], q["values"], q["parameters"], m["ensemble"], q["state"], tuple(m["seeds"]),
-                    m["states_dir"]) for q in m["points"]] for s, m in smk.params.studies.items()}
+points = study_points(smk.params.studies)
 free = sorted(points.get("free_particle", []), key=lambda p: float(p.param("system.packing_fraction")))
 if free:
     p = free[0]
