@@ -1,12 +1,17 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# Catch2's runner (CATCH_CONFIG_MAIN: the whole single-header implementation, the slowest file of
+# the build, about 25 s of CPU) is compiled once and linked into every test executable.
+add_library(edbd_catch_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp)
+target_link_libraries(edbd_catch_main PUBLIC Catch2::Catch2)
+
 # One test executable per source layer; every TEST_CASE becomes its own CTest test.
 foreach(layer base core bd theory cli io analysis)
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(layer_tests)
-    add_executable(test_${layer} ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp ${layer_tests})
-    target_link_libraries(test_${layer} PRIVATE edbd_core edbd_theory Catch2::Catch2)
+    add_executable(test_${layer} ${layer_tests})
+    target_link_libraries(test_${layer} PRIVATE edbd_core edbd_theory edbd_catch_main)
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/*.hpp
     catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: " PROPERTIES TIMEOUT 900)
   endif()
@@ -33,8 +38,8 @@ endif()
 # Tool-level tests of the stage programs (run as child processes; see tests/tools/tool_runner.hpp).
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
 if(tools_tests AND TARGET edbd-init AND TARGET edbd-equilibrate AND TARGET edbd-produce)
-  add_executable(test_tools ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp ${tools_tests})
-  target_link_libraries(test_tools PRIVATE edbd_io edbd_cli Catch2::Catch2)
+  add_executable(test_tools ${tools_tests})
+  target_link_libraries(test_tools PRIVATE edbd_io edbd_cli edbd_catch_main)
   target_compile_definitions(test_tools PRIVATE
     EDBD_INIT_PROGRAM="$<TARGET_FILE:edbd-init>"
     EDBD_EQUILIBRATE_PROGRAM="$<TARGET_FILE:edbd-equilibrate>"
