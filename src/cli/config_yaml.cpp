@@ -9,8 +9,11 @@
 #endif
 #include <yaml-cpp/yaml.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "cli/config_registry.hpp"
@@ -43,12 +46,21 @@ Config parse_config(std::string_view yaml_text, std::string_view source, const C
     throw ConfigError(std::string(source) +
                       ": a config must be a mapping of sections (system, init, dynamics, ...)");
   const auto& secs = sections();
+  // YAML forbids repeated keys, but yaml-cpp keeps them all (the last would win): an error.
+  std::map<std::string, YAML::Mark> seen;
+  const auto once = [&](const std::string& name, const YAML::Mark& mark, const char* what) {
+    const auto [first, fresh] = seen.emplace(name, mark);
+    if (!fresh)
+      throw ConfigError(where(source, mark) + ": duplicate " + what + " " + quoted(name) + " (first at line " +
+                        std::to_string(first->second.line + 1) + ")");
+  };
   for (auto it = root.begin(); it != root.end(); ++it) {
     const YAML::Node& key_node = it->first;
     const YAML::Node& value = it->second;
     if (!key_node.IsScalar())
       throw ConfigError(where(source, key_node.Mark()) + ": section names must be scalars");
     const std::string sec = key_node.Scalar();
+    once(sec, key_node.Mark(), "section");
     if (std::find(secs.begin(), secs.end(), sec) == secs.end()) {
       std::string msg = where(source, key_node.Mark()) + ": unknown section " + quoted(sec);
       const std::string guess = did_you_mean(sec, secs);
@@ -70,6 +82,7 @@ Config parse_config(std::string_view yaml_text, std::string_view source, const C
         throw ConfigError(where(source, k.Mark()) + ": keys of section " + quoted(sec) +
                           " must be scalars");
       const std::string name = sec + "." + k.Scalar();
+      once(name, k.Mark(), "key");
       const Param* p = find(name);
       if (!p) {
         std::string msg = where(source, k.Mark()) + ": unknown key " + quoted(name);
@@ -107,6 +120,9 @@ Config parse_config(std::string_view yaml_text, std::string_view source, const C
 }
 
 Config load_config(const std::string& path, const Config& base) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+    throw ConfigError("config file '" + path + "' is a directory, not a YAML file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError("cannot read config file '" + path + "'");
   std::ostringstream ss;

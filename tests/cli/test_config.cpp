@@ -185,6 +185,30 @@ TEST_CASE("cli: unknown section or key is one error naming the key, the file and
              StartsWith("x.yaml:1:") && Contains("YAML syntax error"));
 }
 
+TEST_CASE("cli: a duplicate key or section is one error naming the file and both lines", "[cli]") {
+  // YAML forbids repeated keys; yaml-cpp would keep both and the last would win silently.
+  {
+    TempFile f("system:\n  n_particles: 256\n  packing_fraction: 0.3\n  n_particles: 500\n");
+    CHECK(config_error([&] { load_config(f.str()); }) ==
+          f.str() + ":4: duplicate key 'system.n_particles' (first at line 2)");
+  }
+  {
+    TempFile f("system:\n  n_particles: 256\ndynamics:\n  friction: 0.5\nsystem:\n  kT: 2\n");
+    CHECK(config_error([&] { load_config(f.str()); }) == f.str() + ":5: duplicate section 'system' (first at line 1)");
+  }
+  CHECK(config_error([] { parse_config("dynamics: {friction: 0.5, friction: 0.2}\n", "x.yaml"); }) ==
+        "x.yaml:1: duplicate key 'dynamics.friction' (first at line 1)");
+  // The same key name in two sections is no duplicate.
+  CHECK(parse_config("init: {method: fcc}\nequilibrate: {dynamics: production}\ndynamics: {mode: newtonian}\n")
+            .dynamics.mode == DynamicsMode::newtonian);
+}
+
+TEST_CASE("cli: a config path that is a directory is an error, not all defaults", "[cli]") {
+  edbd::test_support::TempDir dir("edbd_test_cli_dir_");
+  CHECK(config_error([&] { load_config(dir.path.string()); }) ==
+        "config file '" + dir.path.string() + "' is a directory, not a YAML file");
+}
+
 TEST_CASE("cli: wrong value types are rejected with the expected type", "[cli]") {
   CHECK(config_error([] { parse_config("dynamics:\n  friction: abc\n", "c.yaml"); }) ==
         "c.yaml:2: dynamics.friction: expected a real number, got 'abc'");
