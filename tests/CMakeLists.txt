@@ -45,8 +45,9 @@ if(tools_tests AND TARGET edbd-init AND TARGET edbd-equilibrate AND TARGET edbd-
     EDBD_EQUILIBRATE_PROGRAM="$<TARGET_FILE:edbd-equilibrate>"
     EDBD_PRODUCE_PROGRAM="$<TARGET_FILE:edbd-produce>"
     EDBD_ANALYSE_PROGRAM="$<TARGET_FILE:edbd-analyse>"
+    EDBD_EXPORT_PROGRAM="$<TARGET_FILE:edbd-export>"
     EDBD_THEORY_PROGRAM="$<TARGET_FILE:edbd-theory>")
-  add_dependencies(test_tools edbd-init edbd-equilibrate edbd-produce edbd-analyse edbd-theory)
+  add_dependencies(test_tools edbd-init edbd-equilibrate edbd-produce edbd-analyse edbd-export edbd-theory)
   catch_discover_tests(test_tools TEST_PREFIX "tools: " PROPERTIES TIMEOUT 300)
 endif()
 

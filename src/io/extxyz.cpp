@@ -67,8 +67,12 @@ void write_extxyz(const std::filesystem::path& path, std::span<const ExtxyzFrame
 void h5md_to_extxyz(const std::filesystem::path& h5md, const std::filesystem::path& xyz, std::size_t first,
                     std::size_t last, std::size_t stride) {
   const H5mdReader in(h5md);
+  if (in.frames() == 0) throw IoError(h5md.string() + ": no complete frame: nothing to export");
   if (last == 0 || last > in.frames()) last = in.frames();
   if (stride == 0) stride = 1;
+  if (first >= last)
+    throw IoError(h5md.string() + ": no frame in [" + std::to_string(first) + ", " + std::to_string(last) +
+                  "): nothing to export");
   write_atomically(xyz, [&](const std::filesystem::path& tmp) {
     ExtxyzWriter w(tmp);
     for (std::size_t k = first; k < last; k += stride) {

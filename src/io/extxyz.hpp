@@ -44,7 +44,8 @@ class ExtxyzWriter {
 void write_extxyz(const std::filesystem::path& path, std::span<const ExtxyzFrame> frames);
 
 // Converts frames [first, last) with stride of an H5MD trajectory (H5mdReader) to extended XYZ,
-// atomically. last = 0 means all frames.
+// atomically. last = 0 means all frames. No frame to write is an IoError (an existing output
+// keeps its bytes).
 void h5md_to_extxyz(const std::filesystem::path& h5md, const std::filesystem::path& xyz, std::size_t first = 0,
                     std::size_t last = 0, std::size_t stride = 1);
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "analysis/bond_order.hpp"
@@ -185,11 +186,21 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
   return out;
 }
 
+// The tables of the analysis, each also written as "<output stem>.<name>.csv".
+const std::vector<std::string> table_names{"energies", "dynamics", "rdf", "structure_factor"};
+
+std::filesystem::path csv_path(const std::filesystem::path& output, const std::string& table) {
+  return std::filesystem::path(output).replace_extension().string() + "." + table + ".csv";
+}
+
 }  // namespace
 
 int analyse(const cli::Invocation& invocation, const std::vector<std::string>& trajectories) {
   if (trajectories.empty()) throw cli::UsageError("give at least one trajectory with --input");
-  io::check_output_writable(invocation.output);
+  std::vector<io::NamedFile> outputs{{"--output", invocation.output}}, inputs;
+  for (const std::string& t : table_names) outputs.push_back({"analysis table", csv_path(invocation.output, t)});
+  for (const std::string& path : trajectories) inputs.push_back({"--input", path});
+  const io::OutputLock lock = claim_outputs(invocation, outputs, inputs);
   const cli::Config& config = invocation.config;
   std::vector<SystemResult> systems;
   for (const std::string& path : trajectories) {
@@ -221,11 +232,14 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
     }
   }
   io::write_results_file(invocation.output, tables, scalars, provenance(invocation));
-  const std::filesystem::path stem = std::filesystem::path(invocation.output).replace_extension();
-  for (const Table& t : tables) io::write_csv(stem.string() + "." + t.name + ".csv", t);
+  for (const Table& t : tables) {
+    if (std::find(table_names.begin(), table_names.end(), t.name) == table_names.end())
+      throw std::logic_error("analysis table '" + t.name + "' missing from table_names");
+    io::write_csv(csv_path(invocation.output, t.name), t);
+  }
   for (const auto& [name, s] : scalars) invocation.log() << "  " << name << " = " << s.value << " +- " << s.error << "\n";
   invocation.log() << invocation.program << ": wrote " << invocation.output << " and "
-                   << stem.string() << ".*.csv (" << systems.size() << " system(s))\n";
+                   << csv_path(invocation.output, "*").string() << " (" << systems.size() << " system(s))\n";
   return 0;
 }
 

@@ -25,6 +25,15 @@ io::Provenance provenance(const cli::Invocation& invocation) {
   return p;
 }
 
+io::OutputLock claim_outputs(const cli::Invocation& invocation, const std::vector<io::NamedFile>& outputs,
+                             std::vector<io::NamedFile> inputs) {
+  if (!invocation.config_file.empty()) inputs.push_back({"--config", invocation.config_file});
+  const std::string clash = io::input_as_output(outputs, inputs);
+  if (!clash.empty()) throw cli::UsageError(clash + ": refusing to overwrite an input");
+  io::check_output_writable(outputs.front().path);
+  return io::OutputLock(outputs.front().path, invocation.program);
+}
+
 io::StateFile read_input_state(const cli::Invocation& invocation) {
   io::StateFile state = io::read_state_file(invocation.input);
   const auto& system = invocation.config.system;

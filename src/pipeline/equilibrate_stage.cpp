@@ -4,7 +4,6 @@
 #include "analysis/bond_order.hpp"
 #include "analysis/displacements.hpp"
 #include "base/number_text.hpp"
-#include "io/atomic_file.hpp"
 #include "pipeline/chunked_run.hpp"
 #include "pipeline/stages.hpp"
 
@@ -53,7 +52,9 @@ struct Monitor {
 int equilibrate(const cli::Invocation& invocation) {
   const cli::Config& config = invocation.config;
   const auto& criterion = config.equilibrate;
-  io::check_output_writable(invocation.output);
+  const io::OutputLock lock = claim_outputs(
+      invocation, {{"--output", invocation.output}, {"checkpoint", checkpoint_path(invocation.output)}},
+      {{"--input", invocation.input}});
   Checkpointer checkpointer(checkpoint_path(invocation.output), config.run.checkpoint_interval_s);
   const io::StateFile start = invocation.resume ? read_checkpoint(invocation, checkpointer.path())
                                                 : read_input_state(invocation);

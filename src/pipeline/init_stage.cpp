@@ -49,4 +49,11 @@ io::StateFile initial_state(const cli::Invocation& invocation) {
   return state;
 }
 
+int init(const cli::Invocation& invocation) {
+  const io::OutputLock lock = claim_outputs(invocation, {{"--output", invocation.output}}, {});
+  io::write_state_file(invocation.output, initial_state(invocation));
+  invocation.log() << invocation.program << ": wrote " << invocation.output << "\n";
+  return 0;
+}
+
 }  // namespace edbd::pipeline

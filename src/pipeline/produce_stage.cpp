@@ -53,7 +53,10 @@ int produce(const cli::Invocation& invocation, double stop_after, bool restart) 
   const std::filesystem::path output = invocation.output;
   const std::filesystem::path partial = output.string() + ".partial";
   if (!(stop_after > 0.0)) throw cli::UsageError("--stop-after must be > 0");
-  io::check_output_writable(output);
+  const io::OutputLock lock =
+      claim_outputs(invocation,
+                    {{"--output", output}, {"partial trajectory", partial}, {"checkpoint", checkpoint_path(output)}},
+                    {{"--input", invocation.input}});
   Checkpointer checkpointer(checkpoint_path(output), config.run.checkpoint_interval_s);
   bool resume = invocation.resume;
   if (restart && !resume && std::filesystem::exists(checkpointer.path())) {

@@ -10,6 +10,7 @@
 
 #include "cli/program.hpp"
 #include "core/simulation.hpp"
+#include "io/output_guard.hpp"
 #include "io/provenance.hpp"
 #include "io/state_file.hpp"
 
@@ -18,9 +19,23 @@ namespace edbd::pipeline {
 // Provenance of an output file written by the invoked program.
 io::Provenance provenance(const cli::Invocation& invocation);
 
+// The start of every stage, before anything is written: `outputs` (the first is the main output,
+// e.g. {"--output", t.h5md}, then files derived from it) must not be any of `inputs` or the
+// --config file (a UsageError otherwise), the main output must be writable, and its lock
+// (io::OutputLock, held until the returned object goes) must be free: a second run on the same
+// output fails naming the first.
+io::OutputLock claim_outputs(const cli::Invocation& invocation, const std::vector<io::NamedFile>& outputs,
+                             std::vector<io::NamedFile> inputs);
+
 // Stage 1: the initial configuration of the config (FCC, random insertion or compression),
 // Maxwell-Boltzmann velocities and random orientations, all from the init stage seed.
 io::StateFile initial_state(const cli::Invocation& invocation);
+
+// edbd-init: writes initial_state() to the output. Returns the exit status.
+int init(const cli::Invocation& invocation);
+
+// edbd-export: the input trajectory as extended XYZ (io/extxyz.hpp). Returns the exit status.
+int export_xyz(const cli::Invocation& invocation);
 
 // Reads a state file and checks that it matches the config's system (N, radii, masses): a
 // mismatch means the wrong input was given.

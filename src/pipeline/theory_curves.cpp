@@ -8,8 +8,8 @@
 
 #include "analysis/kinetic_cooling.hpp"
 #include "base/number_text.hpp"
-#include "io/atomic_file.hpp"
 #include "io/tables.hpp"
+#include "pipeline/stages.hpp"
 #include "theory/free_brownian.hpp"
 #include "theory/hard_sphere_theory.hpp"
 
@@ -227,7 +227,7 @@ Table theory_curve(const std::string& curve, const cli::Config& config, std::ost
 
 int write_theory_curve(const cli::Invocation& invocation, const std::string& curve) {
   if (curve.empty()) throw cli::UsageError("--curve is required (see --help)");
-  io::check_output_writable(invocation.output);
+  const io::OutputLock lock = claim_outputs(invocation, {{"--output", invocation.output}}, {});
   const Table table = theory_curve(curve, invocation.config, invocation.log());
   io::write_csv(invocation.output, table);
   invocation.log() << invocation.program << ": wrote " << curve << " (" << table.rows() << " rows) to "

@@ -1,5 +1,4 @@
 // edbd-export: an H5MD trajectory as extended XYZ with orientation columns (for OVITO).
-#include "io/extxyz.hpp"
 #include "pipeline/stages.hpp"
 
 int main(int argc, char** argv) {
@@ -11,9 +10,5 @@ int main(int argc, char** argv) {
       .output = "extended XYZ file to write",
       .resume = false,
       .extra_options = {}};
-  return edbd::cli::run_program(argc, argv, spec, [](const edbd::cli::Invocation& inv) {
-    edbd::io::h5md_to_extxyz(inv.input, inv.output);
-    inv.log() << inv.program << ": wrote " << inv.output << "\n";
-    return 0;
-  });
+  return edbd::cli::run_program(argc, argv, spec, edbd::pipeline::export_xyz);
 }

@@ -1,6 +1,4 @@
 // edbd-init: the initial configuration of a run (FCC, random insertion or compression).
-#include "io/atomic_file.hpp"
-#include "io/state_file.hpp"
 #include "pipeline/stages.hpp"
 
 int main(int argc, char** argv) {
@@ -12,10 +10,5 @@ int main(int argc, char** argv) {
       .output = "state file to write (HDF5)",
       .resume = false,
       .extra_options = {}};
-  return edbd::cli::run_program(argc, argv, spec, [](const edbd::cli::Invocation& inv) {
-    edbd::io::check_output_writable(inv.output);
-    edbd::io::write_state_file(inv.output, edbd::pipeline::initial_state(inv));
-    inv.log() << inv.program << ": wrote " << inv.output << "\n";
-    return 0;
-  });
+  return edbd::cli::run_program(argc, argv, spec, edbd::pipeline::init);
 }

@@ -36,6 +36,7 @@ inline const std::string init_program = EDBD_INIT_PROGRAM;
 inline const std::string equilibrate_program = EDBD_EQUILIBRATE_PROGRAM;
 inline const std::string produce_program = EDBD_PRODUCE_PROGRAM;
 inline const std::string analyse_program = EDBD_ANALYSE_PROGRAM;
+inline const std::string export_program = EDBD_EXPORT_PROGRAM;
 inline const std::string theory_program = EDBD_THEORY_PROGRAM;
 
 // A fresh directory under the system temporary directory, removed on destruction.
