@@ -167,10 +167,11 @@ TEST_CASE("resuming (--resume) with another config or seed than the checkpoint i
   }
   const fs::path partial = t.string() + ".partial";
   REQUIRE(fs::exists(partial));
-  // A kill during a checkpoint write leaves its temporary; every later run removes such
-  // leftovers of dead writers, so they are not part of the state to compare.
+  // A kill leaves the run's lock file (no longer locked) and, during a checkpoint write, its
+  // temporary; every later run removes such leftovers of dead writers, so they are not part of
+  // the state to compare.
   for (const auto& name : listing(dir))
-    if (name.find(".tmp-") != std::string::npos) fs::remove(dir / name);
+    if (name.find(".tmp-") != std::string::npos || name == "t.h5md.lock") fs::remove(dir / name);
   const auto before = listing(dir);
   const auto ckpt_bytes = read_text(checkpoint_of(t));
   const auto partial_bytes = read_text(partial);
