@@ -88,7 +88,13 @@ if(SNAKEMAKE)
                    ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
   set_tests_properties("cluster: tiny workflow through the SLURM profile equals the local run"
                        PROPERTIES TIMEOUT 3000 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
-  # Ctrl-C cancels the submitted jobs; Snakemake's native --slurm executor on the same cluster.
+  # A production stopped at its wall-time limit (SIGTERM checkpoint) is resubmitted and continued
+  # bitwise; Ctrl-C cancels the submitted jobs; Snakemake's native --slurm executor.
+  add_test(NAME "cluster: wall-time kill is retried and continued bitwise"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_walltime.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-walltime)
+  set_tests_properties("cluster: wall-time kill is retried and continued bitwise"
+                       PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
   add_test(NAME "cluster: Ctrl-C cancels the submitted jobs"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_cancel.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-cancel)
