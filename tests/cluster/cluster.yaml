@@ -26,6 +26,7 @@ defaults:
 
 studies:
   long_run:
+    parameters: {produce.observable_interval: 100}  # 400 frames, not 10000 (the bitwise comparison reads them all)
     points:
       - {produce.duration: 10000}
   short_run:

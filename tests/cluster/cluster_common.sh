@@ -43,8 +43,11 @@ stop_cluster() {
 
 # Snakemake through the SLURM profile. On a real cluster the controller's latency is seconds to
 # minutes and the profile's rates (5 submissions and 5 status checks per second) spare it; on the
-# local cluster the test allows 20 a second, and CI=true makes Snakemake poll its jobs every
-# second instead of every 10 s (snakemake/executors/__init__.py: sleep()).
+# local cluster the test allows 20 submissions a second (a layer of jobs goes out at once), and
+# CI=true makes Snakemake poll its jobs every second instead of every 10 s
+# (snakemake/executors/__init__.py: sleep()). Status checks keep the profile's 5 a second: each
+# is a status.py process with its SLURM commands (about 0.1 s of CPU), and SLURM keeps the node
+# busy with the queued jobs while Snakemake notices the finished ones.
 profile_snakemake() {
-  CI=true snakemake --profile workflow/profiles/slurm --max-jobs-per-second 20 --max-status-checks-per-second 20 "$@"
+  CI=true snakemake --profile workflow/profiles/slurm --max-jobs-per-second 20 "$@"
 }
