@@ -6,24 +6,20 @@
 #include <string>
 
 #include "bd/force_kernels.hpp"
-#include "core/cell_list.hpp"
 #include "core/random.hpp"
 
 namespace edbd::bd {
 
 namespace {
 
-// Three standard normals, the next ones of the stream.
-Vec3 normals(RandomStream& rs) {
-  const double x = rs.normal(), y = rs.normal();
-  return Vec3(x, y, rs.normal());
-}
-
-// The noise stream of one step: (seed, brownian_displacement, step), substream 0. Particle by
-// particle in increasing id it holds the translational normals xi_i (3) and, with rotation, the
-// rotational normals eta_i (3).
-RandomStream step_stream(uint64_t seed, uint64_t step) {
-  return RandomStream(seed, make_stream_id(RandomPurpose::brownian_displacement, step), 0);
+// out[i] = the first three normals of the stream (seed, purpose, step), substream i, for every i.
+void draw_normal_triples(uint64_t seed, RandomPurpose purpose, uint64_t step, std::vector<Vec3>& out) {
+  const uint64_t stream = make_stream_id(purpose, step);
+  for (uint32_t i = 0; i < out.size(); ++i) {
+    RandomStream rs(seed, stream, i);
+    const double x = rs.normal(), y = rs.normal();
+    out[i] = Vec3(x, y, rs.normal());
+  }
 }
 
 // Quaternions are renormalised every this many steps (rounding drift ~1e-16 per step).
@@ -141,9 +137,17 @@ void BrownianDynamics::prepare() {
   require(!interacting_ || 2.0 * list_radius_ < box_.edge,
           "box edge " + std::to_string(box_.edge) + " must exceed twice the interaction range plus skin (" +
               std::to_string(2.0 * list_radius_) + ")");
+  uniform_ = std::all_of(state_.radius.begin(), state_.radius.end(),
+                         [&](double a) { return a == state_.radius.front(); });
+  cells_.reset();
+  if (interacting_ && box_.edge >= 4.0 * list_radius_ && n >= 64) cells_.emplace(box_, list_radius_, n);
+  if (cells_)
+    for (uint32_t i = 0; i < n; ++i) cells_->insert(i, cells_->cell_at(state_.position[i]));
   build_list();
   compute_forces();
-  if (options_.integrator == Integrator::leimkuhler_matthews) draw_translation_noise(step_, noise_);
+  xi_.resize(n), next_xi_.resize(n), eta_.resize(rotation_ ? n : 0);
+  if (options_.integrator == Integrator::leimkuhler_matthews)
+    draw_normal_triples(options_.seed, RandomPurpose::brownian_displacement, step_, xi_);
 }
 
 void BrownianDynamics::build_list() {
@@ -165,11 +169,13 @@ void BrownianDynamics::build_list() {
     list_start_[i + 1] = static_cast<uint32_t>(list_ids_.size());
     partners.clear();
   };
-  if (box_.edge >= 4.0 * list_radius_ && n >= 64) {
-    CellList cells(box_, list_radius_, n);
-    for (uint32_t i = 0; i < n; ++i) cells.insert(i, cells.cell_at(state_.position[i]));
+  if (cells_) {
     for (uint32_t i = 0; i < n; ++i) {
-      cells.for_each_neighbour(cells.cell_of(i), [&](uint32_t j, const Vec3&) { consider(i, j); });
+      const uint32_t c = cells_->cell_at(state_.position[i]);
+      if (c != cells_->cell_of(i)) cells_->move(i, c);
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+      cells_->for_each_neighbour(cells_->cell_of(i), [&](uint32_t j, const Vec3&) { consider(i, j); });
       append(i);
     }
   } else {  // boxes too small for a cell list of this reach: all pairs
@@ -180,33 +186,31 @@ void BrownianDynamics::build_list() {
   }
 }
 
-bool BrownianDynamics::list_expired() const {
-  if (!interacting_) return false;
-  double max2 = 0.0;
-  for (std::size_t i = 0; i < state_.size(); ++i)
-    max2 = std::max(max2, box_.nearby_image(state_.position[i] - list_origin_[i]).squaredNorm());
-  // Two particles approach each other by at most twice the largest displacement.
-  const double half_skin = 0.5 * options_.neighbour_skin * max_sigma_;
-  return max2 > half_skin * half_skin;
-}
-
-template <class Kernel>
+template <bool uniform, class Kernel>
 void BrownianDynamics::accumulate_forces(const Kernel& kernel) {
   const double lambda = options_.potential.sigma_per_contact;
   const double cut2 = options_.potential.cutoff() * options_.potential.cutoff();
   const auto n = static_cast<uint32_t>(state_.size());
+  const double* radius = state_.radius.data();
+  const double s_uniform = lambda * 2.0 * radius[0], s2_uniform = s_uniform * s_uniform;
+  const double reach2_uniform = cut2 * s2_uniform;
   double virial = 0.0;
   for (uint32_t i = 0; i < n; ++i) {
     const Vec3 ri = state_.position[i];
-    const double ai = state_.radius[i];
+    const double ai = radius[i];
     Vec3 fi = force_[i];  // the contributions of partners k < i, added in increasing k
     for (uint32_t p = list_start_[i]; p < list_start_[i + 1]; ++p) {
       const uint32_t j = list_ids_[p];
       const Vec3 d = box_.nearby_image(ri - state_.position[j]);
       const double r2 = d.squaredNorm();
-      const double s = lambda * (ai + state_.radius[j]);
-      const double s2 = s * s;
-      if (r2 >= cut2 * s2) continue;
+      double s2 = s2_uniform;
+      if constexpr (uniform) {
+        if (r2 >= reach2_uniform) continue;
+      } else {
+        const double s = lambda * (ai + radius[j]);
+        s2 = s * s;
+        if (r2 >= cut2 * s2) continue;
+      }
       const double f_over_r = kernel(r2, s2);
       const Vec3 f = f_over_r * d;
       fi += f;
@@ -222,8 +226,12 @@ void BrownianDynamics::compute_forces() {
   force_.assign(state_.size(), Vec3::Zero());
   virial_ = 0.0;
   if (!interacting_) return;
-  std::visit([&](const auto& shape) { accumulate_forces(make_force_kernel(shape, options_.potential.epsilon)); },
-             options_.potential.shape);
+  std::visit(
+      [&](const auto& shape) {
+        const auto kernel = make_force_kernel(shape, options_.potential.epsilon);
+        uniform_ ? accumulate_forces<true>(kernel) : accumulate_forces<false>(kernel);
+      },
+      options_.potential.shape);
   if (!std::isfinite(virial_))
     throw std::runtime_error("brownian dynamics: non-finite forces at step " + std::to_string(step_) +
                              " (overlapping cores; use a smaller time step)");
@@ -242,14 +250,6 @@ void BrownianDynamics::for_each_interacting_pair(F&& f) const {
     }
 }
 
-void BrownianDynamics::draw_translation_noise(uint64_t step, std::vector<Vec3>& out) const {
-  out.resize(state_.size());
-  RandomStream rs = step_stream(options_.seed, step);
-  for (uint32_t i = 0; i < state_.size(); ++i) {
-    out[i] = normals(rs);
-    if (rotation_) normals(rs);
-  }
-}
 
 void BrownianDynamics::step_once() {
   const auto n = static_cast<uint32_t>(state_.size());
@@ -257,16 +257,13 @@ void BrownianDynamics::step_once() {
   const double max_drift = options_.potential.cutoff() * max_sigma_;  // one interaction range
   const bool renormalise = (step_ + 1) % renormalise_interval == 0;
   counters_.virial_sum += virial_;
-  // Euler-Maruyama uses the stream of this step; Leimkuhler-Matthews that of the next (for
-  // xi^(n+1); its rotation takes the eta of that stream too).
-  RandomStream rs = step_stream(options_.seed, lm ? step_ + 1 : step_);
+  // xi^n (Euler-Maruyama) or xi^(n+1) (Leimkuhler-Matthews, with xi^n kept from the last step).
+  draw_normal_triples(options_.seed, RandomPurpose::brownian_displacement, lm ? step_ + 1 : step_,
+                      lm ? next_xi_ : xi_);
+  if (rotation_) draw_normal_triples(options_.seed, RandomPurpose::brownian_rotation, step_, eta_);
+  double max_moved2 = 0.0;  // largest squared displacement since the list was built
   for (uint32_t i = 0; i < n; ++i) {
-    Vec3 noise = normals(rs);
-    if (lm) {
-      const Vec3 next = noise;
-      noise = 0.5 * (noise_[i] + next);
-      noise_[i] = next;
-    }
+    const Vec3 noise = lm ? Vec3(0.5 * (xi_[i] + next_xi_[i])) : xi_[i];
     const Vec3 drift = drift_[i] * force_[i];
     if (!(drift.cwiseAbs().maxCoeff() < max_drift))  // an unstable step (overshoot of a steep force)
       throw std::runtime_error("brownian dynamics: particle " + std::to_string(i) + " drifted " +
@@ -282,16 +279,20 @@ void BrownianDynamics::step_once() {
       if (x >= box_.edge) x = 0.0, ++image[k];  // x was just below 0: x + L rounded to L
       r[k] = x;
     }
+    max_moved2 = std::max(max_moved2, box_.nearby_image(r - list_origin_[i]).squaredNorm());
     if (rotation_) {
-      const Vec3 w = turn_[i] * normals(rs);
+      const Vec3 w = turn_[i] * eta_[i];
       Quat& q = state_.orientation[i];
       q = rotation_quaternion(w) * q;
       if (renormalise) q.normalize();
     }
   }
+  if (lm) xi_.swap(next_xi_);
   ++step_;
   ++counters_.steps;
-  if (list_expired()) build_list();
+  // Two particles approach each other by at most twice the largest displacement.
+  const double half_skin = 0.5 * options_.neighbour_skin * max_sigma_;
+  if (interacting_ && max_moved2 > half_skin * half_skin) build_list();
   compute_forces();
 }
 

@@ -14,10 +14,9 @@
 // vector w = sqrt(2 D_r,i dt) eta_i^n (space frame), q <- exp(w/2) (x) q, so that
 // <P_l(u(0).u(n dt))> = f_l(2 D_r dt)^n exactly (physics.md section 8).
 //
-// Random numbers: step n draws from the counter-based stream (seed, brownian_displacement, n):
-// particle by particle in increasing id, xi_i^n (3 normals) and, with rotation, eta_i^n (3). So no
-// generator state exists and a resumed run draws the same numbers. (Leimkuhler-Matthews takes
-// xi^(n+1) and its eta from the stream of step n + 1.)
+// Random numbers: xi_i^n and eta_i^n are the first three normals of the counter-based streams
+// (seed, brownian_displacement or brownian_rotation, step n), substream i. No generator state
+// exists (a resumed run draws the same numbers) and a step's noise is one batch per purpose.
 //
 // Forces are summed over a Verlet list (skin) built from the engine's cell list, or from all
 // pairs when the box is too small for one. Positions are folded into the box every step and
@@ -25,10 +24,12 @@
 // and hence the trajectory, do not depend on when the list was rebuilt or on the skin: a
 // checkpointed and resumed run is bitwise identical to an uninterrupted one.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "bd/pair_potential.hpp"
 #include "core/box.hpp"
+#include "core/cell_list.hpp"
 #include "core/particles.hpp"
 
 namespace edbd::bd {
@@ -43,7 +44,7 @@ struct BrownianOptions {
   std::vector<double> translational_diffusion;   // D_t,i, one per particle (> 0)
   std::vector<double> rotational_diffusion;      // D_r,i, one per particle (>= 0); empty = no rotation
   uint64_t seed = 0;
-  double neighbour_skin = 0.3;                   // Verlet skin in units of the largest sigma_ij
+  double neighbour_skin = 0.25;                  // Verlet skin in units of the largest sigma_ij
 };
 
 struct BrownianCounters {
@@ -119,13 +120,11 @@ class BrownianDynamics {
   void check_options() const;
   void prepare();                     // amplitudes, list, forces, noise cache
   void build_list();
-  bool list_expired() const;
   void compute_forces();              // force_ and virial_ at the current positions
-  template <class Kernel>
+  template <bool uniform, class Kernel>
   void accumulate_forces(const Kernel& kernel);
   template <class F>
   void for_each_interacting_pair(F&& f) const;  // f(i, j, d = r_i - r_j, r) within the cutoff
-  void draw_translation_noise(uint64_t step, std::vector<Vec3>& out) const;
   void step_once();
 
   ParticleState state_;
@@ -141,13 +140,16 @@ class BrownianDynamics {
   std::vector<double> drift_;         // D_i dt / kT
   std::vector<double> kick_;          // sqrt(2 D_i dt)
   std::vector<double> turn_;          // sqrt(2 D_r,i dt)
+  bool uniform_ = false;              // all radii equal: one sigma for every pair
+  std::optional<CellList> cells_;     // of the positions, kept between list builds
   std::vector<uint32_t> list_start_;  // half Verlet list: partners j > i of i, increasing
   std::vector<uint32_t> list_ids_;
   std::vector<Vec3> list_origin_;     // positions at the last build
   std::vector<Vec3> force_;
   double virial_ = 0.0;
-  std::vector<Vec3> noise_;           // xi^step (Leimkuhler-Matthews only)
-  std::vector<Vec3> next_noise_;
+  std::vector<Vec3> xi_;              // translational noise of the step (Leimkuhler-Matthews: xi^step)
+  std::vector<Vec3> next_xi_;         // Leimkuhler-Matthews: xi^(step + 1)
+  std::vector<Vec3> eta_;             // rotational noise of the step
 };
 
 }  // namespace edbd::bd

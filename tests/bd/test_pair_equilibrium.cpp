@@ -70,8 +70,11 @@ TEST_CASE("bd engine: two particles sample g(r) = exp(-V/kT) and Z = 1 + B_2/Q e
   CHECK(std::abs(z.mean - B2 / Q) < 3.0 * z.se + 1e-3 * B2 / Q);
   CHECK(z.se < 0.05 * B2 / Q);  // resolved to better than 5 %
 
-  // g(r): the probability of each shell against its exact integral (Simpson, 64 panels).
-  double chi2 = 0.0;
+  // g(r): the probability of each shell against its exact integral (Simpson, 64 panels), and the
+  // shape alone (each box's shell fractions divided by its total in the window), which removes
+  // the fluctuation common to all shells (the time the pair spends close together).
+  std::vector<double> exact(bins);
+  double exact_total = 0.0;
   for (int k = 0; k < bins; ++k) {
     const double a = r_lo + k * bin;
     const auto density = [&](double r) {
@@ -79,14 +82,21 @@ TEST_CASE("bd engine: two particles sample g(r) = exp(-V/kT) and Z = 1 + B_2/Q e
     };
     double p = density(a) + density(a + bin);
     for (int m = 1; m < 64; ++m) p += (m % 2 ? 4.0 : 2.0) * density(a + m * bin / 64.0);
-    p *= bin / 64.0 / 3.0;
-    const MeanSe f = mean_se(fraction[k]);
-    INFO("shell " << a / sigma << " sigma: " << f.mean << " +- " << f.se << ", exact " << p);
-    CHECK(std::abs(f.mean - p) < 3.5 * f.se);
-    chi2 += (f.mean - p) * (f.mean - p) / (f.se * f.se);
+    exact[k] = p * bin / 64.0 / 3.0;
+    exact_total += exact[k];
   }
-  // 16 shells: chi^2 above 40 has probability < 1e-3.
-  CHECK(chi2 < 40.0);
+  std::vector<double> box_total(boxes, 0.0);
+  for (int k = 0; k < bins; ++k)
+    for (int b = 0; b < boxes; ++b) box_total[b] += fraction[k][b];
+  for (int k = 0; k < bins; ++k) {
+    std::vector<double> shape;
+    for (int b = 0; b < boxes; ++b) shape.push_back(fraction[k][b] / box_total[b]);
+    const MeanSe f = mean_se(fraction[k]), g = mean_se(shape);
+    INFO("shell " << (r_lo + k * bin) / sigma << " sigma: " << f.mean << " +- " << f.se << ", exact " << exact[k]
+                  << "; shape " << g.mean << " +- " << g.se << ", exact " << exact[k] / exact_total);
+    CHECK(std::abs(f.mean - exact[k]) < 3.5 * f.se);
+    CHECK(std::abs(g.mean - exact[k] / exact_total) < 3.5 * g.se);
+  }
   // The repulsive core is resolved: the innermost shell holds far fewer pairs than an ideal gas.
   CHECK(mean_se(fraction[0]).mean < 0.1 * 4.0 * 3.14159265358979323846 * r_lo * r_lo * bin / (edge * edge * edge));
 }

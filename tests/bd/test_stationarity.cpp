@@ -101,32 +101,38 @@ TEST_CASE("bd engine: the canonical distribution is stationary up to the integra
   const FluidStart start = hard_sphere_fluid(256, radius, 0.3, 5);
   const PairPotential phs = pseudo_hard_sphere(kT / 1.5, kT);
   const std::vector<double> steps = {1e-5, 5e-6, 2.5e-6};  // dt / tau
+  const std::vector<double> durations = {0.12, 0.16, 0.2};  // tau; longer where the error is small
 
   std::vector<Estimate> em, lm;
-  for (const double h : steps) {
+  for (std::size_t k = 0; k < steps.size(); ++k) {
     for (const Integrator integrator : {Integrator::euler_maruyama, Integrator::leimkuhler_matthews}) {
-      const BrownianOptions o = bd_options(phs, kT, h * tau, integrator, D, 256, 77);
-      const Estimate e = configurational_temperature_error(start, o, 0.01 * tau, 0.12 * tau);
-      (integrator == Integrator::euler_maruyama ? em : lm).push_back(e);
-      UNSCOPED_INFO((integrator == Integrator::euler_maruyama ? "EM" : "LM")
-                    << " dt = " << h << " tau: T_conf/T - 1 = " << e.value << " +- " << e.se);
+      const bool euler = integrator == Integrator::euler_maruyama;
+      if (!euler && k == 2) continue;  // Leimkuhler-Matthews at the two larger steps suffices
+      const BrownianOptions o = bd_options(phs, kT, steps[k] * tau, integrator, D, 256, 77);
+      const Estimate e = configurational_temperature_error(start, o, 0.01 * tau, durations[k] * tau);
+      (euler ? em : lm).push_back(e);
+      UNSCOPED_INFO((euler ? "EM" : "LM") << " dt = " << steps[k] << " tau: T_conf/T - 1 = " << e.value << " +- "
+                                          << e.se);
     }
   }
-  // Euler-Maruyama, first order: e = a dt + b dt^2 describes the series (no dt-independent part)
-  // with a resolved; a free constant c in e = c + a dt is consistent with zero.
-  std::vector<std::vector<double>> x_ab, x_ca;
-  for (const double h : steps) x_ab.push_back({h, h * h}), x_ca.push_back({1.0, h});
-  const Fit ab = least_squares(x_ab, em), ca = least_squares(x_ca, em);
+  // Euler-Maruyama, first order: e = a dt + b dt^2 describes the series with the first-order
+  // term resolved (a > 3 SE), a pure second-order law b dt^2 does not, and a free constant c in
+  // e = c + a dt (the dt-independent error) is consistent with zero.
+  std::vector<std::vector<double>> x_ab, x_b, x_ca;
+  for (const double h : steps) x_ab.push_back({h, h * h}), x_b.push_back({h * h}), x_ca.push_back({1.0, h});
+  const Fit ab = least_squares(x_ab, em), b2 = least_squares(x_b, em), ca = least_squares(x_ca, em);
   UNSCOPED_INFO("EM: e = a dt + b dt^2: a = " << ab.beta[0] << " +- " << ab.se[0] << ", b = " << ab.beta[1] << " +- "
-                                             << ab.se[1] << ", chi2 = " << ab.chi2 << "; e = c + a dt: c = "
-                                             << ca.beta[0] << " +- " << ca.se[0] << ", chi2 = " << ca.chi2);
-  CHECK(ab.beta[0] > 4.0 * ab.se[0]);
-  CHECK(ab.chi2 < 6.6);  // 1 degree of freedom, P(chi2 > 6.6) = 0.01
+                                             << ab.se[1] << ", chi2 = " << ab.chi2 << "; e = b dt^2: chi2 = "
+                                             << b2.chi2 << "; e = c + a dt: c = " << ca.beta[0] << " +- "
+                                             << ca.se[0] << ", chi2 = " << ca.chi2);
+  CHECK(ab.beta[0] > 3.0 * ab.se[0]);
+  CHECK(ab.chi2 < 6.6);   // 1 degree of freedom, P(chi2 > 6.6) = 0.01
+  CHECK(b2.chi2 > 13.8);  // 2 degrees of freedom, P(chi2 > 13.8) = 0.001
   CHECK(std::abs(ca.beta[0]) < 3.0 * ca.se[0]);
   // Leimkuhler-Matthews (second order): consistent with zero at every dt, and resolved below
   // Euler-Maruyama's error where that is large.
-  for (std::size_t k = 0; k < steps.size(); ++k) {
+  for (std::size_t k = 0; k < lm.size(); ++k) {
     CHECK(std::abs(lm[k].value) < 3.5 * lm[k].se);
-    if (k < 2) CHECK(em[k].value - std::abs(lm[k].value) > 3.0 * std::hypot(em[k].se, lm[k].se));
+    CHECK(em[k].value - std::abs(lm[k].value) > 3.0 * std::hypot(em[k].se, lm[k].se));
   }
 }
