@@ -188,21 +188,32 @@ void BrownianDynamics::build_list() {
 
 template <bool uniform, class Kernel>
 void BrownianDynamics::accumulate_forces(const Kernel& kernel) {
+  // Plain arrays and a branch-free minimum image (the same arithmetic as Box::nearby_image):
+  // this loop is half of a step's cost.
   const double lambda = options_.potential.sigma_per_contact;
   const double cut2 = options_.potential.cutoff() * options_.potential.cutoff();
   const auto n = static_cast<uint32_t>(state_.size());
   const double* radius = state_.radius.data();
+  const double* position = state_.position.data()->data();
+  double* force = force_.data()->data();
+  const double edge = box_.edge, half = 0.5 * edge;
   const double s_uniform = lambda * 2.0 * radius[0], s2_uniform = s_uniform * s_uniform;
   const double reach2_uniform = cut2 * s2_uniform;
+  const auto image = [&](double d) {
+    d = d > half ? d - edge : d;
+    return d < -half ? d + edge : d;
+  };
   double virial = 0.0;
   for (uint32_t i = 0; i < n; ++i) {
-    const Vec3 ri = state_.position[i];
+    const double xi = position[3 * i], yi = position[3 * i + 1], zi = position[3 * i + 2];
     const double ai = radius[i];
-    Vec3 fi = force_[i];  // the contributions of partners k < i, added in increasing k
+    // The contributions of partners k < i are already in force[i], added in increasing k.
+    double fx = force[3 * i], fy = force[3 * i + 1], fz = force[3 * i + 2];
     for (uint32_t p = list_start_[i]; p < list_start_[i + 1]; ++p) {
       const uint32_t j = list_ids_[p];
-      const Vec3 d = box_.nearby_image(ri - state_.position[j]);
-      const double r2 = d.squaredNorm();
+      const double dx = image(xi - position[3 * j]), dy = image(yi - position[3 * j + 1]),
+                   dz = image(zi - position[3 * j + 2]);
+      const double r2 = dx * dx + dy * dy + dz * dz;
       double s2 = s2_uniform;
       if constexpr (uniform) {
         if (r2 >= reach2_uniform) continue;
@@ -212,12 +223,12 @@ void BrownianDynamics::accumulate_forces(const Kernel& kernel) {
         if (r2 >= cut2 * s2) continue;
       }
       const double f_over_r = kernel(r2, s2);
-      const Vec3 f = f_over_r * d;
-      fi += f;
-      force_[j] -= f;
+      const double gx = f_over_r * dx, gy = f_over_r * dy, gz = f_over_r * dz;
+      fx += gx, fy += gy, fz += gz;
+      force[3 * j] -= gx, force[3 * j + 1] -= gy, force[3 * j + 2] -= gz;
       virial += f_over_r * r2;  // r_ij . F_ij
     }
-    force_[i] = fi;
+    force[3 * i] = fx, force[3 * i + 1] = fy, force[3 * i + 2] = fz;
   }
   virial_ = virial;
 }
@@ -261,29 +272,43 @@ void BrownianDynamics::step_once() {
   draw_normal_triples(options_.seed, RandomPurpose::brownian_displacement, lm ? step_ + 1 : step_,
                       lm ? next_xi_ : xi_);
   if (rotation_) draw_normal_triples(options_.seed, RandomPurpose::brownian_rotation, step_, eta_);
+  // Translation (plain arrays: with the force loop the bulk of a step).
+  const double edge = box_.edge, half = 0.5 * edge;
+  const double* force = force_.data()->data();
+  const double* xi = xi_.data()->data();
+  const double* xi_next = next_xi_.data()->data();
+  const double* origin = list_origin_.data()->data();
+  double* position = state_.position.data()->data();
   double max_moved2 = 0.0;  // largest squared displacement since the list was built
+  bool stable = true;
   for (uint32_t i = 0; i < n; ++i) {
-    const Vec3 noise = lm ? Vec3(0.5 * (xi_[i] + next_xi_[i])) : xi_[i];
-    const Vec3 drift = drift_[i] * force_[i];
-    if (!(drift.cwiseAbs().maxCoeff() < max_drift))  // an unstable step (overshoot of a steep force)
-      throw std::runtime_error("brownian dynamics: particle " + std::to_string(i) + " drifted " +
-                               std::to_string(drift.norm()) + " in one step at step " + std::to_string(step_) +
-                               ", more than the interaction range (the time step is too large)");
-    const Vec3 dr = drift + kick_[i] * noise;
-    Vec3& r = state_.position[i];
-    auto& image = state_.image[i];
+    double moved2 = 0.0;
     for (int k = 0; k < 3; ++k) {
-      double x = r[k] + dr[k];
-      while (x >= box_.edge) x -= box_.edge, ++image[k];  // (more than once only in a dilute gas)
-      while (x < 0.0) x += box_.edge, --image[k];
-      if (x >= box_.edge) x = 0.0, ++image[k];  // x was just below 0: x + L rounded to L
-      r[k] = x;
+      const std::size_t m = 3 * std::size_t{i} + k;
+      const double noise = lm ? 0.5 * (xi[m] + xi_next[m]) : xi[m];
+      const double drift = drift_[i] * force[m];
+      stable = stable && std::abs(drift) < max_drift;  // else an overshoot of a steep force
+      double x = position[m] + (drift + kick_[i] * noise);
+      int32_t& image = state_.image[i][k];
+      while (x >= edge) x -= edge, ++image;  // (more than once only in a dilute gas)
+      while (x < 0.0) x += edge, --image;
+      if (x >= edge) x = 0.0, ++image;  // x was just below 0: x + L rounded to L
+      position[m] = x;
+      double d = x - origin[m];  // minimum image, as Box::nearby_image
+      d = d > half ? d - edge : d;
+      d = d < -half ? d + edge : d;
+      moved2 += d * d;
     }
-    max_moved2 = std::max(max_moved2, box_.nearby_image(r - list_origin_[i]).squaredNorm());
-    if (rotation_) {
-      const Vec3 w = turn_[i] * eta_[i];
+    max_moved2 = std::max(max_moved2, moved2);
+  }
+  if (!stable)
+    throw std::runtime_error("brownian dynamics: a particle drifted more than the interaction range in one step at step " +
+                             std::to_string(step_) + " (the time step is too large)");
+  if (rotation_) {
+    for (uint32_t i = 0; i < n; ++i) {
+      const Quat dq = rotation_quaternion(turn_[i] * eta_[i]);
       Quat& q = state_.orientation[i];
-      q = rotation_quaternion(w) * q;
+      q = dq * q;
       if (renormalise) q.normalize();
     }
   }
