@@ -2,7 +2,9 @@
 // Cases (issue "engine"): (a) N = 1372 at phi = 0.494, (b) N = 1e5 at phi = 0.45,
 // (c) cost per collision for N = 1e3 .. 1e6 at phi = 0.45; all Newtonian smooth elastic, timed
 // after equilibrating away from the FCC lattice. Usage: edbd-bench [case ...] (default: all).
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -20,6 +22,7 @@
 #include "core/random.hpp"
 #include "core/simulation.hpp"
 #include "core/version.hpp"
+#include "bd/brownian_dynamics.hpp"
 
 namespace {
 
@@ -180,6 +183,70 @@ void analysis_case() {
   std::fflush(stdout);
 }
 
+// Time-stepping Brownian dynamics (src/bd, issue 13): N = 1372 pseudo hard spheres at phi_eff = 0.45
+// (kT = 1.5 epsilon), Leimkuhler-Matthews at dt = 1e-5 sigma^2/D_0, rotation with
+// D_r = 3 D_0 / sigma^2, from a hard-sphere fluid of the event-driven engine. Interleaved with the
+// random-number floor (the same batches of normals drawn alone), three rounds; the best round's
+// rates, in wall time and in this thread's CPU time (the machine may be shared).
+void brownian_dynamics_case() {
+  const std::size_t n = 1372;
+  const double phi = 0.45, radius = 0.5, D = 1.0, sigma = 2.0 * radius, dt = 1e-5 * sigma * sigma / D;
+  const uint64_t steps = 4000;
+  ParticleState s = ParticleState::uniform(n, radius, 1.0, 0.4);
+  const Box box = place_on_fcc_lattice(s, phi, 42);
+  assign_maxwell_boltzmann(s, 1.0, 43);
+  assign_random_orientations(s, 44);
+  {
+    Simulation hs(std::move(s), box, SimulationOptions{});
+    hs.run_collisions(300 * n);
+    s = hs.snapshot();
+  }
+  bd::BrownianOptions o;
+  o.potential = bd::pseudo_hard_sphere(1.0 / 1.5, 1.0);
+  o.kT = 1.0;
+  o.time_step = dt;
+  o.integrator = bd::Integrator::leimkuhler_matthews;
+  o.translational_diffusion.assign(n, D);
+  o.rotational_diffusion.assign(n, 3.0 * D / (sigma * sigma));
+  o.seed = 45;
+  bd::BrownianDynamics sim(std::move(s), box, o);
+  sim.run_steps(200);
+  const auto cpu_seconds = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  double best_wall = infinity, best_cpu = infinity, floor_wall = infinity, floor_cpu = infinity, sink = 0.0;
+  sim.reset_counters();
+  for (int round = 0; round < 3; ++round) {
+    auto w0 = std::chrono::steady_clock::now();
+    double c0 = cpu_seconds();
+    sim.run_steps(steps);
+    best_wall = std::min(best_wall, seconds_since(w0)), best_cpu = std::min(best_cpu, cpu_seconds() - c0);
+    w0 = std::chrono::steady_clock::now(), c0 = cpu_seconds();
+    for (uint64_t k = 0; k < steps; ++k)
+      for (const RandomPurpose purpose : {RandomPurpose::brownian_displacement, RandomPurpose::brownian_rotation})
+        for (uint32_t i = 0; i < n; ++i) {
+          RandomStream rng(7, make_stream_id(purpose, k), i);
+          sink += rng.normal() + rng.normal() + rng.normal();
+        }
+    floor_wall = std::min(floor_wall, seconds_since(w0)), floor_cpu = std::min(floor_cpu, cpu_seconds() - c0);
+  }
+  if (sink == 12345.678) std::printf("#\n");  // keep the loop
+  const double particle_steps = static_cast<double>(n) * static_cast<double>(steps);
+  const auto& c = sim.counters();
+  std::printf(
+      "case=g_bd_1372_phi0.45 N=%zu phi_eff=%.2f potential=pseudo_hard_sphere integrator=leimkuhler_matthews "
+      "dt=%g rotation=1 steps_per_round=%llu wall_s=%.3f cpu_s=%.3f particle_steps_per_s=%.4g "
+      "particle_steps_per_cpu_s=%.4g random_floor_particle_steps_per_cpu_s=%.4g bd_over_random_floor=%.2f "
+      "list_rebuilds_per_step=%.3f skin=%.2f Z=%.3f version=%s\n",
+      n, phi, dt, static_cast<unsigned long long>(steps), best_wall, best_cpu, particle_steps / best_wall,
+      particle_steps / best_cpu, particle_steps / floor_cpu, best_cpu / floor_cpu,
+      static_cast<double>(c.list_rebuilds) / static_cast<double>(c.steps), o.neighbour_skin,
+      1.0 + c.virial_sum / (3.0 * static_cast<double>(n) * o.kT * static_cast<double>(c.steps)), version);
+  std::fflush(stdout);
+}
+
 bool wanted(const std::vector<std::string>& cases, const std::string& name) {
   if (cases.empty()) return true;
   for (const auto& c : cases)
@@ -194,7 +261,7 @@ int main(int argc, char** argv) {
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--help") || !std::strcmp(argv[k], "-h")) {
       std::printf("usage: edbd-bench [--skin fraction] [--brownian-time t] [case-prefix ...]\ncases: a_1372_phi0.494 b_1e5_phi0.45 "
-                  "c_scaling_1e3 c_scaling_1e4 c_scaling_1e5 c_scaling_1e6 d_thesis_brownian e_analysis\n");
+                  "c_scaling_1e3 c_scaling_1e4 c_scaling_1e5 c_scaling_1e6 d_thesis_brownian e_analysis g_bd_1372_phi0.45\n");
       return 0;
     }
     if (!std::strcmp(argv[k], "--brownian-time") && k + 1 < argc) {
@@ -215,5 +282,6 @@ int main(int argc, char** argv) {
     if (wanted(cases, names[k])) newtonian_case(names[k], sizes[k], 0.45, 20, k < 3 ? 50 : 20);
   if (wanted(cases, "d_thesis_brownian")) thesis_brownian_case(g_brownian_time);
   if (wanted(cases, "e_analysis")) analysis_case();
+  if (wanted(cases, "g_bd_1372_phi0.45")) brownian_dynamics_case();
   return 0;
 }
