@@ -59,6 +59,11 @@ inline constexpr double max_packing_fraction = 0.74;
 enum class InitMethod { fcc, random, compress };
 enum class DynamicsMode { brownian, newtonian };
 enum class EquilibrationDynamics { newtonian_elastic, production };
+// How the Brownian motion is simulated: the event-driven engine (hard spheres, redraws every dt_t)
+// or the time-stepping Brownian dynamics engine (src/bd: a continuous pair potential, overdamped).
+enum class DynamicsMethod { event_driven, brownian_dynamics };
+enum class BdPotential { pseudo_hard_sphere, inverse_power_law };
+enum class BdIntegrator { euler_maruyama, leimkuhler_matthews };
 
 struct SystemConfig {
   uint64_t n_particles = 1372;
@@ -92,6 +97,14 @@ struct DynamicsConfig : CollisionRuleParameters {
   std::string rule = "smooth";  // a name of collision_rule_table()
   double tc_time = 0.0;
   double neighbour_skin = 0.4;
+  // dynamics.method = brownian-dynamics (docs/physics.md section 8); the bd_* keys serve only it.
+  DynamicsMethod method = DynamicsMethod::event_driven;
+  BdPotential bd_potential = BdPotential::pseudo_hard_sphere;
+  BdIntegrator bd_integrator = BdIntegrator::leimkuhler_matthews;
+  double bd_time_step = 0.004;
+  uint64_t bd_exponent = 12;
+  double bd_epsilon_over_kT = 1.0;
+  double bd_cutoff = 2.5;
   bool operator==(const DynamicsConfig&) const = default;
 };
 
@@ -230,5 +243,8 @@ uint64_t stage_seed(uint64_t seed, std::string_view stage);
 std::string to_string(InitMethod m);
 std::string to_string(DynamicsMode m);
 std::string to_string(EquilibrationDynamics d);
+std::string to_string(DynamicsMethod m);
+std::string to_string(BdPotential p);
+std::string to_string(BdIntegrator i);
 
 }  // namespace edbd::cli

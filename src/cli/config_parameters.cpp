@@ -19,6 +19,12 @@ const ChoiceTable<DynamicsMode> dynamics_modes = {{"brownian", DynamicsMode::bro
 const ChoiceTable<EquilibrationDynamics> equilibration_dynamics = {
     {"newtonian-elastic", EquilibrationDynamics::newtonian_elastic},
     {"production", EquilibrationDynamics::production}};
+const ChoiceTable<DynamicsMethod> dynamics_methods = {{"event-driven", DynamicsMethod::event_driven},
+                                                      {"brownian-dynamics", DynamicsMethod::brownian_dynamics}};
+const ChoiceTable<BdPotential> bd_potentials = {{"pseudo-hard-sphere", BdPotential::pseudo_hard_sphere},
+                                                {"inverse-power-law", BdPotential::inverse_power_law}};
+const ChoiceTable<BdIntegrator> bd_integrators = {{"euler-maruyama", BdIntegrator::euler_maruyama},
+                                                  {"leimkuhler-matthews", BdIntegrator::leimkuhler_matthews}};
 
 // The rule names of the core's table, for the choice parameter dynamics.rule.
 ChoiceTable<std::string> rule_names() {
@@ -41,6 +47,9 @@ std::string rule_doc() {
 std::string to_string(InitMethod m) { return choice_name(init_methods, m); }
 std::string to_string(DynamicsMode m) { return choice_name(dynamics_modes, m); }
 std::string to_string(EquilibrationDynamics d) { return choice_name(equilibration_dynamics, d); }
+std::string to_string(DynamicsMethod m) { return choice_name(dynamics_methods, m); }
+std::string to_string(BdPotential p) { return choice_name(bd_potentials, p); }
+std::string to_string(BdIntegrator i) { return choice_name(bd_integrators, i); }
 
 std::vector<Param> build_registry() {
   using C = Config;
@@ -147,6 +156,40 @@ std::vector<Param> build_registry() {
                  unit_half_open, "sigma", "",
                  "Minimum near-neighbour list skin in units of the largest contact distance "
                  "(performance only; results do not depend on it beyond rounding)."));
+  r.push_back(choice_param(
+      "dynamics", &C::dynamics, "method", &DynamicsConfig::method, dynamics_methods, "dynamics method",
+      "event-driven = hard spheres with Brownian velocity and spin redraws (this package's method); "
+      "brownian-dynamics = time-stepping overdamped Brownian dynamics of a continuous pair potential "
+      "(Ermak-McCammon; physics.md sec. 8) with the same free diffusion coefficients D_t = kT dt_t / "
+      "(2 m), D_r = kT dt_r / (2 I), as an independent reference (needs mode brownian, rule smooth)."));
+  r.push_back(choice_param(
+      "dynamics", &C::dynamics, "bd_potential", &DynamicsConfig::bd_potential, bd_potentials,
+      "pair potential",
+      "brownian-dynamics: pseudo-hard-sphere = Mie 50/49 cut at its minimum and shifted (Jover et al. "
+      "2012) at kT = 1.5 epsilon, with sigma set so that 2 a is its effective hard-sphere diameter "
+      "from B_2 (phi is then phi_eff); inverse-power-law = epsilon (sigma/r)^n with sigma = 2 a, cut "
+      "and shifted at bd_cutoff sigma (Tomilov et al. 2012: n = 12)."));
+  r.push_back(choice_param("dynamics", &C::dynamics, "bd_integrator", &DynamicsConfig::bd_integrator,
+                           bd_integrators, "integrator",
+                           "brownian-dynamics: euler-maruyama (Ermak-McCammon; O(dt) error of "
+                           "static averages) or leimkuhler-matthews (same cost, O(dt^2))."));
+  r.push_back(real_param("dynamics", &C::dynamics, "bd_time_step", &DynamicsConfig::bd_time_step,
+                         positive, "time", "dt",
+                         "brownian-dynamics: time step. The pseudo hard sphere needs dt D_t / sigma^2 "
+                         "of order 1e-5 (0.004 at the thesis units: a = 1, m = 1, kT = 1, dt_t = "
+                         "0.01); produce.duration / produce.n_origins must be a multiple of it."));
+  r.push_back(int_param("dynamics", &C::dynamics, "bd_exponent", &DynamicsConfig::bd_exponent,
+                        IntRange{4, 64}, "count", "n",
+                        "brownian-dynamics, inverse-power-law: exponent n (Tomilov et al.: 12)."));
+  r.push_back(real_param("dynamics", &C::dynamics, "bd_epsilon_over_kT", &DynamicsConfig::bd_epsilon_over_kT,
+                         positive, "dimensionless", "epsilon/kT",
+                         "brownian-dynamics, inverse-power-law: energy scale epsilon in units of kT "
+                         "(1 is an ASSUMPTION for Tomilov et al.'s soft spheres, whose epsilon is "
+                         "not known here)."));
+  r.push_back(real_param("dynamics", &C::dynamics, "bd_cutoff", &DynamicsConfig::bd_cutoff,
+                         RealRange{1.0, infinity, false, false}, "sigma", "",
+                         "brownian-dynamics, inverse-power-law: the potential is cut and shifted at "
+                         "this distance in units of sigma = 2 a."));
   // ---- equilibrate
   r.push_back(choice_param("equilibrate", &C::equilibrate, "dynamics", &EquilibrateConfig::dynamics,
                            equilibration_dynamics, "equilibration dynamics",

@@ -26,6 +26,36 @@ bool is_fcc_count(uint64_t n, uint64_t& cells) {
   return c * c * c == m;
 }
 
+// dynamics.method and the bd_* keys: each key only where it has an effect.
+void validate_brownian_dynamics(const Config& c, const Config& defaults) {
+  const DynamicsConfig& d = c.dynamics;
+  const auto unused = [&](const char* key, const std::string& why) {
+    const std::string name = std::string("dynamics.") + key;
+    if (get_value(c, name) != get_value(defaults, name))
+      config_fail(name + " = " + get_value(c, name) + " has no effect " + why + "; remove it");
+  };
+  if (d.method == DynamicsMethod::event_driven) {
+    for (const char* key : {"bd_potential", "bd_integrator", "bd_time_step", "bd_exponent", "bd_epsilon_over_kT", "bd_cutoff"})
+      unused(key, "with dynamics.method = event-driven (the bd_* keys serve brownian-dynamics)");
+    return;
+  }
+  if (d.mode != DynamicsMode::brownian)
+    config_fail("dynamics.method = brownian-dynamics is overdamped Brownian motion: it needs dynamics.mode = brownian");
+  if (d.rule != defaults.dynamics.rule || d.tc_time != defaults.dynamics.tc_time)
+    config_fail("dynamics.method = brownian-dynamics has no collisions: dynamics.rule must stay " +
+                defaults.dynamics.rule + " and dynamics.tc_time 0");
+  if (d.bd_potential == BdPotential::pseudo_hard_sphere)
+    for (const char* key : {"bd_exponent", "bd_epsilon_over_kT", "bd_cutoff"})
+      unused(key, "with dynamics.bd_potential = pseudo-hard-sphere (Mie 50/49 at kT = 1.5 epsilon, fixed)");
+  // Time origins on the time-step grid, so that every origin is a frame time of the trajectory.
+  const double spacing = c.produce.duration / static_cast<double>(c.produce.n_origins);
+  const double steps = spacing / d.bd_time_step;
+  if (!(steps >= 1.0 - 1e-9) || std::abs(steps - std::round(steps)) > 1e-9 * steps)
+    config_fail("produce.duration / produce.n_origins = " + format_real(spacing) +
+                " must be a multiple of dynamics.bd_time_step = " + format_real(d.bd_time_step) +
+                " (the time origins lie on the time-step grid)");
+}
+
 }  // namespace
 
 void validate(const Config& c) {
@@ -103,6 +133,7 @@ void validate(const Config& c) {
   if (rule.check)
     if (const std::string problem = rule.check(c.dynamics); !problem.empty())
       config_fail("dynamics." + problem);
+  validate_brownian_dynamics(c, defaults);
   // Equilibration and production times.
   if (c.equilibrate.check_interval > c.equilibrate.max_time)
     config_fail("equilibrate.check_interval = " + format_real(c.equilibrate.check_interval) +

@@ -6,6 +6,7 @@
 #include "cli/interrupt.hpp"
 #include "core/initial_state.hpp"
 #include "io/atomic_file.hpp"
+#include "pipeline/dynamics_engines.hpp"
 #include "pipeline/stages.hpp"
 
 namespace edbd::pipeline {
@@ -57,7 +58,8 @@ io::StateFile read_input_state(const cli::Invocation& invocation) {
 io::StateFile read_checkpoint(const cli::Invocation& invocation, const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw cli::UsageError("--resume: no checkpoint " + path.string());
   io::StateFile state = io::read_state_file(path);
-  if (!state.engine) throw cli::UsageError("--resume: " + path.string() + " is not a checkpoint");
+  if (!state.engine && !is_brownian_dynamics_checkpoint(state))
+    throw cli::UsageError("--resume: " + path.string() + " is not a checkpoint");
   if (state.provenance.program != invocation.program)
     throw cli::UsageError("--resume: " + path.string() + " was written by " + state.provenance.program);
   // Wall-clock settings (progress and checkpoint intervals) may change between attempts.
@@ -95,6 +97,14 @@ void Checkpointer::write(const Simulation& sim, const io::Provenance& provenance
   const EngineState engine = sim.checkpoint();
   io::write_state_file(path_, engine.particles, sim.box().edge, sim.time(), provenance, &engine,
                        observables, arrays);
+  last_ = wall_seconds();
+}
+
+void Checkpointer::write(const bd::BrownianDynamics& sim, const io::Provenance& provenance,
+                         std::map<std::string, double> observables,
+                         const std::map<std::string, std::vector<double>>& arrays) {
+  observables.merge(brownian_dynamics_checkpoint_observables(sim));
+  io::write_state_file(path_, sim.state(), sim.box().edge, sim.time(), provenance, nullptr, observables, arrays);
   last_ = wall_seconds();
 }
 

@@ -4,14 +4,15 @@
 #include "analysis/bond_order.hpp"
 #include "analysis/displacements.hpp"
 #include "base/number_text.hpp"
-#include "pipeline/chunked_run.hpp"
+#include "pipeline/dynamics_engines.hpp"
 #include "pipeline/stages.hpp"
 
 namespace edbd::pipeline {
 
 namespace {
 
-std::vector<Vec3> unwrapped_positions(const Simulation& sim) {
+template <class Engine>
+std::vector<Vec3> unwrapped_positions(const Engine& sim) {
   std::vector<Vec3> r(sim.size());
   for (uint32_t i = 0; i < sim.size(); ++i) r[i] = sim.unwrapped_position(i);
   return r;
@@ -47,18 +48,12 @@ struct Monitor {
   }
 };
 
-}  // namespace
-
-int equilibrate(const cli::Invocation& invocation) {
+// The equilibration loop, for either engine (pipeline/dynamics_engines.hpp).
+template <class Engine>
+int run_equilibration(const cli::Invocation& invocation, Engine& sim, const io::StateFile& start,
+                      Checkpointer& checkpointer) {
   const cli::Config& config = invocation.config;
   const auto& criterion = config.equilibrate;
-  const io::OutputLock lock = claim_outputs(
-      invocation, {{"--output", invocation.output}, {"checkpoint", checkpoint_path(invocation.output)}},
-      {{"--input", invocation.input}});
-  Checkpointer checkpointer(checkpoint_path(invocation.output), config.run.checkpoint_interval_s);
-  const io::StateFile start = invocation.resume ? read_checkpoint(invocation, checkpointer.path())
-                                                : read_input_state(invocation);
-  Simulation sim = start_engine(start, cli::equilibration_options(config));
   const io::Provenance prov = provenance(invocation);
   const double sigma = 2.0 * config.system.radius;
   const double k = criterion.fs_k_sigma / sigma;
@@ -71,7 +66,7 @@ int equilibrate(const cli::Invocation& invocation) {
     t_start = start.observables.at("start_time");
   }
   cli::Progress progress = invocation.progress("equilibrate", criterion.max_time);
-  progress.begin(sim.time() - t_start, sim.counters().collisions);
+  progress.begin(sim.time() - t_start, events(sim));
   const auto save_checkpoint = [&] {
     auto arrays = monitor.arrays();
     arrays["reference_positions"] = flatten(reference);
@@ -80,7 +75,7 @@ int equilibrate(const cli::Invocation& invocation) {
   for (;;) {
     const double next = t_start + static_cast<double>(monitor.time.size() + 1) * criterion.check_interval;
     run_chunked(sim, next, [&] {
-      progress.update(sim.time() - t_start, sim.counters().collisions);
+      progress.update(sim.time() - t_start, events(sim));
       if (checkpointer.due()) save_checkpoint();
       stop_if_interrupted(checkpointer, "equilibration", sim.time() - t_start, save_checkpoint);
     });
@@ -116,15 +111,36 @@ int equilibrate(const cli::Invocation& invocation) {
       io::write_state_file(invocation.output, sim.snapshot(), sim.box().edge, sim.time(), prov,
                            nullptr, observables, monitor.arrays());
       checkpointer.remove();
-      progress.finish(sim.time() - t_start, sim.counters().collisions);
+      progress.finish(sim.time() - t_start, events(sim));
       return 0;
     }
-    if (monitor.time.back() >= criterion.max_time * (1.0 - 1e-12)) {
+    // (the scheduled time: a time-stepping engine stops on its step grid, up to one step short)
+    if (static_cast<double>(monitor.time.size()) * criterion.check_interval >= criterion.max_time * (1.0 - 1e-12)) {
       checkpointer.remove();
       throw std::runtime_error("not equilibrated within equilibrate.max_time = " +
                                format_real(criterion.max_time) + ": " + status.str());
     }
   }
+}
+
+}  // namespace
+
+int equilibrate(const cli::Invocation& invocation) {
+  const cli::Config& config = invocation.config;
+  const io::OutputLock lock = claim_outputs(
+      invocation, {{"--output", invocation.output}, {"checkpoint", checkpoint_path(invocation.output)}},
+      {{"--input", invocation.input}});
+  Checkpointer checkpointer(checkpoint_path(invocation.output), config.run.checkpoint_interval_s);
+  const io::StateFile start = invocation.resume ? read_checkpoint(invocation, checkpointer.path())
+                                                : read_input_state(invocation);
+  if (config.dynamics.method == cli::DynamicsMethod::brownian_dynamics &&
+      config.equilibrate.dynamics == cli::EquilibrationDynamics::production) {
+    bd::BrownianDynamics sim =
+        start_brownian_dynamics(start, brownian_dynamics_options(config, start.particles, "equilibrate"));
+    return run_equilibration(invocation, sim, start, checkpointer);
+  }
+  Simulation sim = start_engine(start, cli::equilibration_options(config));
+  return run_equilibration(invocation, sim, start, checkpointer);
 }
 
 }  // namespace edbd::pipeline

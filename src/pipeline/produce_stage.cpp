@@ -1,9 +1,10 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "io/atomic_file.hpp"
 #include "io/h5md.hpp"
-#include "pipeline/chunked_run.hpp"
+#include "pipeline/dynamics_engines.hpp"
 #include "pipeline/stages.hpp"
 
 namespace edbd::pipeline {
@@ -35,16 +36,109 @@ std::vector<double> production_frame_times(const cli::ProduceConfig& produce, do
 
 namespace {
 
-// Observables of one frame from the simulation at its current time.
-struct FrameData {
-  std::vector<Vec3> position, velocity;
-  std::vector<std::array<int32_t, 3>> image;
-  std::vector<Quat> orientation;
-  explicit FrameData(const Simulation& sim) {
-    const ParticleState s = sim.snapshot();
-    position = s.position, velocity = s.velocity, image = s.image, orientation = s.orientation;
-  }
+// The frame times on the engine's time grid: unchanged for the event-driven engine; for the
+// time-stepping engine each time rounded down to a step (as run_until), repeats dropped.
+std::vector<double> engine_frame_times(const Simulation&, std::vector<double> times) { return times; }
+std::vector<double> engine_frame_times(const bd::BrownianDynamics& sim, std::vector<double> times) {
+  for (double& t : times) t = sim.start_time() + static_cast<double>(sim.step_at(t)) * sim.options().time_step;
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+// Where produce() continues: the start state, whether it is a checkpoint, and the checkpointer.
+struct ProductionStart {
+  const io::StateFile& state;
+  bool resume;
+  Checkpointer& checkpointer;
 };
+
+// The production loop, for either engine (pipeline/dynamics_engines.hpp).
+template <class Engine>
+int run_production(const cli::Invocation& invocation, Engine& sim, const ProductionStart& start,
+                   double stop_after, double kT_bath) {
+  const cli::Config& config = invocation.config;
+  const std::filesystem::path output = invocation.output;
+  const std::filesystem::path partial = output.string() + ".partial";
+  Checkpointer& checkpointer = start.checkpointer;
+  const bool resume = start.resume;
+  const io::Provenance prov = provenance(invocation);
+  const double t_start = resume ? start.state.observables.at("start_time") : sim.time();
+  const std::vector<double> times = engine_frame_times(sim, production_frame_times(config.produce, t_start));
+  const double n = static_cast<double>(sim.size());
+
+  std::size_t frame = 0;
+  double virial_start = virial_integral(sim);
+  std::optional<io::H5mdWriter> writer;
+  if (resume) {
+    frame = static_cast<std::size_t>(start.state.observables.at("frames_written"));
+    virial_start = start.state.observables.at("virial_start");
+    writer.emplace(io::H5mdWriter::reopen(partial, frame));
+  } else {
+    io::H5mdSetup setup;
+    const ParticleState& particles = particle_state(sim);
+    setup.species.assign(sim.size(), 0);
+    setup.radius = particles.radius;
+    setup.mass = particles.mass;
+    setup.provenance = prov;
+    setup.extra_observables = {"collision_virial", "collisions"};
+    writer.emplace(partial, setup);
+  }
+  cli::Progress progress = invocation.progress("produce", config.produce.duration);
+  progress.begin(sim.time() - t_start, events(sim));
+  const auto save_checkpoint = [&] {
+    checkpointer.write(sim, prov,
+                       {{"start_time", t_start},
+                        {"frames_written", static_cast<double>(frame)},
+                        {"virial_start", virial_start}},
+                       {});
+  };
+  for (; frame < times.size(); ++frame) {
+    if (times[frame] - t_start > stop_after) {
+      // End of this segment: the checkpoint holds everything the next --resume needs.
+      writer->close();
+      save_checkpoint();
+      invocation.log() << invocation.program << ": stopped at production time " << sim.time() - t_start
+                       << " of " << config.produce.duration << " (--stop-after); continue with --resume\n";
+      return 0;
+    }
+    run_chunked(sim, times[frame], [&] {
+      progress.update(sim.time() - t_start, events(sim));
+      if (checkpointer.due()) save_checkpoint();
+      stop_if_interrupted(checkpointer, "production", sim.time() - t_start, [&] {
+        writer->close();  // every written frame on disk, then the checkpoint that counts them
+        save_checkpoint();
+      });
+    });
+    const ParticleState data = sim.snapshot();
+    const double e_tr = translational_energy_per_particle(sim);
+    const double elapsed = sim.time() - t_start;
+    // Virial pressure (physics.md secs. 6, 8): Z = 1 + W / (3 N kT t), W the time integral of the
+    // collision or force virial since the start of production; kT of the bath or, in Newtonian
+    // mode, the kinetic temperature.
+    const double kT = std::isfinite(kT_bath) ? kT_bath : 2.0 * e_tr / 3.0;
+    const double virial = virial_integral(sim) - virial_start;
+    io::H5mdFrame f;
+    f.step = static_cast<int64_t>(frame);
+    f.time = sim.time();
+    f.box_edge = sim.box().edge;
+    f.position = data.position;
+    f.image = data.image;
+    f.velocity = data.velocity;
+    f.orientation = data.orientation;
+    f.translational_kinetic_energy = e_tr;
+    f.rotational_kinetic_energy = rotational_energy_per_particle(sim);
+    f.compressibility_factor = elapsed > 0.0 ? 1.0 + virial / (3.0 * n * kT * elapsed) : std::nan("");
+    // (for Brownian dynamics "collision_virial" is the force virial's integral, "collisions" the
+    // particle steps: the names edbd-analyse reads)
+    f.extra_observables = {{"collision_virial", virial}, {"collisions", static_cast<double>(events(sim))}};
+    writer->write_frame(f);
+  }
+  writer->close();
+  std::filesystem::rename(partial, output);
+  checkpointer.remove();
+  progress.finish(sim.time() - t_start, events(sim));
+  return 0;
+}
 
 }  // namespace
 
@@ -76,82 +170,17 @@ int produce(const cli::Invocation& invocation, double stop_after, bool restart) 
   }
   const io::StateFile start = resume ? read_checkpoint(invocation, checkpointer.path())
                                                 : read_input_state(invocation);
+  const ProductionStart from{start, resume, checkpointer};
+  if (config.dynamics.method == cli::DynamicsMethod::brownian_dynamics) {
+    bd::BrownianDynamics sim =
+        start_brownian_dynamics(start, brownian_dynamics_options(config, start.particles, "produce"));
+    return run_production(invocation, sim, from, stop_after, config.system.kT);
+  }
   const SimulationOptions options = cli::simulation_options(config);
   Simulation sim = start_engine(start, options);
-  const io::Provenance prov = provenance(invocation);
   const bool brownian = std::isfinite(options.translational_redraw_interval);
-  const double t_start = resume ? start.observables.at("start_time") : sim.time();
-  const std::vector<double> times = production_frame_times(config.produce, t_start);
-  const double n = static_cast<double>(sim.size());
-
-  std::size_t frame = 0;
-  double virial_start = sim.counters().virial;
-  std::optional<io::H5mdWriter> writer;
-  if (resume) {
-    frame = static_cast<std::size_t>(start.observables.at("frames_written"));
-    virial_start = start.observables.at("virial_start");
-    writer.emplace(io::H5mdWriter::reopen(partial, frame));
-  } else {
-    io::H5mdSetup setup;
-    setup.species.assign(sim.size(), 0);
-    for (uint32_t i = 0; i < sim.size(); ++i) setup.radius.push_back(sim.radius(i)), setup.mass.push_back(sim.mass(i));
-    setup.provenance = prov;
-    setup.extra_observables = {"collision_virial", "collisions"};
-    writer.emplace(partial, setup);
-  }
-  cli::Progress progress = invocation.progress("produce", config.produce.duration);
-  progress.begin(sim.time() - t_start, sim.counters().collisions);
-  const auto save_checkpoint = [&] {
-    checkpointer.write(sim, prov,
-                       {{"start_time", t_start},
-                        {"frames_written", static_cast<double>(frame)},
-                        {"virial_start", virial_start}},
-                       {});
-  };
-  for (; frame < times.size(); ++frame) {
-    if (times[frame] - t_start > stop_after) {
-      // End of this segment: the checkpoint holds everything the next --resume needs.
-      writer->close();
-      save_checkpoint();
-      invocation.log() << invocation.program << ": stopped at production time " << sim.time() - t_start
-                       << " of " << config.produce.duration << " (--stop-after); continue with --resume\n";
-      return 0;
-    }
-    run_chunked(sim, times[frame], [&] {
-      progress.update(sim.time() - t_start, sim.counters().collisions);
-      if (checkpointer.due()) save_checkpoint();
-      stop_if_interrupted(checkpointer, "production", sim.time() - t_start, [&] {
-        writer->close();  // every written frame on disk, then the checkpoint that counts them
-        save_checkpoint();
-      });
-    });
-    const FrameData data(sim);
-    const double e_tr = sim.translational_kinetic_energy() / n;
-    const double elapsed = sim.time() - t_start;
-    // Collision virial (physics.md sec. 6): Z = 1 + W / (3 N kT t), kT of the bath or, in
-    // Newtonian mode, the kinetic temperature; cumulative since the start of production.
-    const double kT = brownian ? options.kT : 2.0 * e_tr / 3.0;
-    const double virial = sim.counters().virial - virial_start;
-    io::H5mdFrame f;
-    f.step = static_cast<int64_t>(frame);
-    f.time = sim.time();
-    f.box_edge = sim.box().edge;
-    f.position = data.position;
-    f.image = data.image;
-    f.velocity = data.velocity;
-    f.orientation = data.orientation;
-    f.translational_kinetic_energy = e_tr;
-    f.rotational_kinetic_energy = sim.rotational_kinetic_energy() / n;
-    f.compressibility_factor = elapsed > 0.0 ? 1.0 + virial / (3.0 * n * kT * elapsed) : std::nan("");
-    f.extra_observables = {{"collision_virial", virial},
-                           {"collisions", static_cast<double>(sim.counters().collisions)}};
-    writer->write_frame(f);
-  }
-  writer->close();
-  std::filesystem::rename(partial, output);
-  checkpointer.remove();
-  progress.finish(sim.time() - t_start, sim.counters().collisions);
-  return 0;
+  return run_production(invocation, sim, from, stop_after,
+                        brownian ? options.kT : std::numeric_limits<double>::infinity());
 }
 
 }  // namespace edbd::pipeline

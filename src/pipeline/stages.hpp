@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bd/brownian_dynamics.hpp"
 #include "cli/program.hpp"
 #include "core/simulation.hpp"
 #include "io/output_guard.hpp"
@@ -56,6 +57,9 @@ class Checkpointer {
   void write(const Simulation& sim, const io::Provenance& provenance,
              const std::map<std::string, double>& observables,
              const std::map<std::string, std::vector<double>>& arrays);
+  // A Brownian dynamics checkpoint: the particles plus its step and counters as observables.
+  void write(const bd::BrownianDynamics& sim, const io::Provenance& provenance,
+             std::map<std::string, double> observables, const std::map<std::string, std::vector<double>>& arrays);
   void remove() const;
 
  private:
