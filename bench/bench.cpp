@@ -225,11 +225,10 @@ void brownian_dynamics_case() {
     best_wall = std::min(best_wall, seconds_since(w0)), best_cpu = std::min(best_cpu, cpu_seconds() - c0);
     w0 = std::chrono::steady_clock::now(), c0 = cpu_seconds();
     for (uint64_t k = 0; k < steps; ++k)
-      for (const RandomPurpose purpose : {RandomPurpose::brownian_displacement, RandomPurpose::brownian_rotation})
-        for (uint32_t i = 0; i < n; ++i) {
-          RandomStream rng(7, make_stream_id(purpose, k), i);
-          sink += rng.normal() + rng.normal() + rng.normal();
-        }
+      for (uint32_t i = 0; i < n; ++i) {
+        RandomStream rng(7, make_stream_id(RandomPurpose::brownian_displacement, k), i);
+        sink += rng.normal() + rng.normal() + rng.normal() + rng.normal() + rng.normal() + rng.normal();
+      }
     floor_wall = std::min(floor_wall, seconds_since(w0)), floor_cpu = std::min(floor_cpu, cpu_seconds() - c0);
   }
   if (sink == 12345.678) std::printf("#\n");  // keep the loop

@@ -12,13 +12,18 @@ namespace edbd::bd {
 
 namespace {
 
-// out[i] = the first three normals of the stream (seed, purpose, step), substream i, for every i.
-void draw_normal_triples(uint64_t seed, RandomPurpose purpose, uint64_t step, std::vector<Vec3>& out) {
-  const uint64_t stream = make_stream_id(purpose, step);
-  for (uint32_t i = 0; i < out.size(); ++i) {
+// The noise of step `step`: for every particle i, the stream (seed, brownian_displacement, step),
+// substream i, gives xi_i (its first three normals) and, with rotation, eta_i (the next three).
+void draw_step_noise(uint64_t seed, uint64_t step, std::vector<Vec3>& xi, std::vector<Vec3>* eta) {
+  const uint64_t stream = make_stream_id(RandomPurpose::brownian_displacement, step);
+  for (uint32_t i = 0; i < xi.size(); ++i) {
     RandomStream rs(seed, stream, i);
     const double x = rs.normal(), y = rs.normal();
-    out[i] = Vec3(x, y, rs.normal());
+    xi[i] = Vec3(x, y, rs.normal());
+    if (eta) {
+      const double u = rs.normal(), v = rs.normal();
+      (*eta)[i] = Vec3(u, v, rs.normal());
+    }
   }
 }
 
@@ -145,9 +150,9 @@ void BrownianDynamics::prepare() {
     for (uint32_t i = 0; i < n; ++i) cells_->insert(i, cells_->cell_at(state_.position[i]));
   build_list();
   compute_forces();
-  xi_.resize(n), next_xi_.resize(n), eta_.resize(rotation_ ? n : 0);
+  xi_.resize(n), next_xi_.resize(n), eta_.resize(rotation_ ? n : 0), next_eta_.resize(rotation_ ? n : 0);
   if (options_.integrator == Integrator::leimkuhler_matthews)
-    draw_normal_triples(options_.seed, RandomPurpose::brownian_displacement, step_, xi_);
+    draw_step_noise(options_.seed, step_, xi_, rotation_ ? &eta_ : nullptr);
 }
 
 void BrownianDynamics::build_list() {
@@ -268,10 +273,12 @@ void BrownianDynamics::step_once() {
   const double max_drift = options_.potential.cutoff() * max_sigma_;  // one interaction range
   const bool renormalise = (step_ + 1) % renormalise_interval == 0;
   counters_.virial_sum += virial_;
-  // xi^n (Euler-Maruyama) or xi^(n+1) (Leimkuhler-Matthews, with xi^n kept from the last step).
-  draw_normal_triples(options_.seed, RandomPurpose::brownian_displacement, lm ? step_ + 1 : step_,
-                      lm ? next_xi_ : xi_);
-  if (rotation_) draw_normal_triples(options_.seed, RandomPurpose::brownian_rotation, step_, eta_);
+  // xi^n, eta^n (Euler-Maruyama) or xi^(n+1), eta^(n+1) (Leimkuhler-Matthews, with xi^n, eta^n
+  // kept from the last step).
+  if (lm)
+    draw_step_noise(options_.seed, step_ + 1, next_xi_, rotation_ ? &next_eta_ : nullptr);
+  else
+    draw_step_noise(options_.seed, step_, xi_, rotation_ ? &eta_ : nullptr);
   // Translation (plain arrays: with the force loop the bulk of a step).
   const double edge = box_.edge, half = 0.5 * edge;
   const double* force = force_.data()->data();
@@ -312,7 +319,7 @@ void BrownianDynamics::step_once() {
       if (renormalise) q.normalize();
     }
   }
-  if (lm) xi_.swap(next_xi_);
+  if (lm) xi_.swap(next_xi_), eta_.swap(next_eta_);
   ++step_;
   ++counters_.steps;
   // Two particles approach each other by at most twice the largest displacement.

@@ -14,9 +14,10 @@
 // vector w = sqrt(2 D_r,i dt) eta_i^n (space frame), q <- exp(w/2) (x) q, so that
 // <P_l(u(0).u(n dt))> = f_l(2 D_r dt)^n exactly (physics.md section 8).
 //
-// Random numbers: xi_i^n and eta_i^n are the first three normals of the counter-based streams
-// (seed, brownian_displacement or brownian_rotation, step n), substream i. No generator state
-// exists (a resumed run draws the same numbers) and a step's noise is one batch per purpose.
+// Random numbers: xi_i^n and eta_i^n are the first three and the next three normals of the
+// counter-based stream (seed, brownian_displacement, step n), substream i (one Philox block pair per
+// particle and step). No generator state exists (a resumed run draws the same numbers), and the
+// noise of particle i does not depend on the other particles.
 //
 // Forces are summed over a Verlet list (skin) built from the engine's cell list, or from all
 // pairs when the box is too small for one. Positions are folded into the box every step and
@@ -149,7 +150,8 @@ class BrownianDynamics {
   double virial_ = 0.0;
   std::vector<Vec3> xi_;              // translational noise of the step (Leimkuhler-Matthews: xi^step)
   std::vector<Vec3> next_xi_;         // Leimkuhler-Matthews: xi^(step + 1)
-  std::vector<Vec3> eta_;             // rotational noise of the step
+  std::vector<Vec3> eta_;             // rotational noise of the step (Leimkuhler-Matthews: eta^step)
+  std::vector<Vec3> next_eta_;        // Leimkuhler-Matthews: eta^(step + 1)
 };
 
 }  // namespace edbd::bd

@@ -130,8 +130,8 @@ enum class RandomPurpose : std::uint8_t {
   thermostat = 7,
   insertion = 8,             // particle insertion / trial moves
   analysis = 9,              // random sampling in analysis code
-  brownian_displacement = 10,  // time-stepping Brownian dynamics (src/bd): translational noise
-  brownian_rotation = 11,      // time-stepping Brownian dynamics (src/bd): rotational noise
+  brownian_displacement = 10,  // time-stepping Brownian dynamics (src/bd): one stream per step,
+                               // substream i = particle i (translational, then rotational noise)
 };
 
 inline constexpr int stream_purpose_shift = 56;
