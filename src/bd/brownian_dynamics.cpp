@@ -287,14 +287,16 @@ void BrownianDynamics::step_once() {
   const double* origin = list_origin_.data()->data();
   double* position = state_.position.data()->data();
   double max_moved2 = 0.0;  // largest squared displacement since the list was built
-  bool stable = true;
   for (uint32_t i = 0; i < n; ++i) {
     double moved2 = 0.0;
     for (int k = 0; k < 3; ++k) {
       const std::size_t m = 3 * std::size_t{i} + k;
       const double noise = lm ? 0.5 * (xi[m] + xi_next[m]) : xi[m];
       const double drift = drift_[i] * force[m];
-      stable = stable && std::abs(drift) < max_drift;  // else an overshoot of a steep force
+      if (!(std::abs(drift) < max_drift)) [[unlikely]]  // an overshoot of a steep force (or NaN)
+        throw std::runtime_error("brownian dynamics: particle " + std::to_string(i) + " drifted " +
+                                 std::to_string(std::abs(drift)) + " in one step at step " + std::to_string(step_) +
+                                 ", more than the interaction range (the time step is too large)");
       double x = position[m] + (drift + kick_[i] * noise);
       int32_t& image = state_.image[i][k];
       while (x >= edge) x -= edge, ++image;  // (more than once only in a dilute gas)
@@ -308,9 +310,6 @@ void BrownianDynamics::step_once() {
     }
     max_moved2 = std::max(max_moved2, moved2);
   }
-  if (!stable)
-    throw std::runtime_error("brownian dynamics: a particle drifted more than the interaction range in one step at step " +
-                             std::to_string(step_) + " (the time step is too large)");
   if (rotation_) {
     for (uint32_t i = 0; i < n; ++i) {
       const Quat dq = rotation_quaternion(turn_[i] * eta_[i]);
