@@ -64,45 +64,48 @@ set_tests_properties("cluster: status command maps every SLURM job state" PROPER
 
 # The Snakemake workflow end to end on config/tiny.yaml with the programs of this build, into a
 # results folder inside the build tree (tests/workflow/run_tiny_workflow.sh says what it checks).
-# RUN_SERIAL: it runs `snakemake -j2` itself.
+# Scheduling (CI runs `ctest -j2` on 2 cores): the workflow and cluster tests are the longest, so a
+# COST (seconds on an idle 2-core machine, approximately) makes ctest start them first, and they
+# are not RUN_SERIAL: the shorter tests fill the cores their job graphs leave idle (they run their
+# own `snakemake -j2`; results folders and SLURM clusters of their own, so nothing is shared).
+# RESOURCE_LOCK slurm: one local SLURM at a time (each test's node has every core).
 find_program(SNAKEMAKE snakemake)
 if(SNAKEMAKE)
   add_test(NAME "workflow: tiny config end to end (figures, key numbers, reruns)"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_tiny_workflow.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
   set_tests_properties("workflow: tiny config end to end (figures, key numbers, reruns)"
-                       PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE FIXTURES_SETUP tiny_workflow)
+                       PROPERTIES TIMEOUT 1200 COST 200 FIXTURES_SETUP tiny_workflow)
   add_test(NAME "workflow: single figures alone from an empty results folder"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_single_figures.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-single)
   set_tests_properties("workflow: single figures alone from an empty results folder"
-                       PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+                       PROPERTIES TIMEOUT 900 COST 60)
 
   # The cluster path on a real single-node SLURM that the tests start and stop themselves
   # (tests/cluster/local_slurm.sh; skipped, exit 77, where its daemons cannot start): the tiny
-  # workflow through the SLURM profile against the local run above (the fixture). RUN_SERIAL:
-  # the node has every core.
+  # workflow through the SLURM profile against the local run above (the fixture).
   add_test(NAME "cluster: tiny workflow through the SLURM profile equals the local run"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_workflow.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-tiny
                    ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
   set_tests_properties("cluster: tiny workflow through the SLURM profile equals the local run"
-                       PROPERTIES TIMEOUT 3000 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
+                       PROPERTIES TIMEOUT 3000 COST 250 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
   # A production stopped at its wall-time limit (SIGTERM checkpoint) is resubmitted and continued
   # bitwise; Ctrl-C cancels the submitted jobs; Snakemake's native --slurm executor.
   add_test(NAME "cluster: wall-time kill is retried and continued bitwise"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_walltime.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-walltime)
   set_tests_properties("cluster: wall-time kill is retried and continued bitwise"
-                       PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 1800 COST 100 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
   add_test(NAME "cluster: Ctrl-C cancels the submitted jobs"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_cancel.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-cancel)
   set_tests_properties("cluster: Ctrl-C cancels the submitted jobs"
-                       PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 900 COST 30 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
   add_test(NAME "cluster: native --slurm executor gives the local trajectory"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_native.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-native)
   set_tests_properties("cluster: native --slurm executor gives the local trajectory"
-                       PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 900 COST 40 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
 endif()
