@@ -17,7 +17,7 @@ defaults:
   equilibrate.check_interval: 20
   produce.n_origins: 4
   produce.frames_per_decade: 10
-  analyse.fft_grid: 128
+  analyse.fft_grid: 64  # the default; 128 made S(k) 95% of every analysis (4.4 of 4.8 s CPU for 108 spheres)
   run.progress_interval_s: 60
   run.checkpoint_interval_s: 300
 
