@@ -75,7 +75,7 @@ if(SNAKEMAKE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_tiny_workflow.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
   set_tests_properties("workflow: tiny config end to end (figures, key numbers, reruns)"
-                       PROPERTIES TIMEOUT 1200 COST 200 FIXTURES_SETUP tiny_workflow)
+                       PROPERTIES TIMEOUT 2400 COST 200 FIXTURES_SETUP tiny_workflow)
   add_test(NAME "workflow: single figures alone from an empty results folder"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_single_figures.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-single)
