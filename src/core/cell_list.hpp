@@ -101,6 +101,24 @@ class CellList {
       }
   }
 
+  // Calls f(first, shift) for each of the 27 cells around cell c: first is the cell's first
+  // particle (empty if none; continue with next()), shift as in for_each_neighbour.
+  template <class F>
+  void for_each_neighbour_cell(uint32_t c, F&& f) const {
+    const auto [cx, cy, cz] = coords(c);
+    int x[3], y[3], z[3];
+    double sx[3], sy[3], sz[3];
+    wrapped_range(cx, x, sx);
+    wrapped_range(cy, y, sy);
+    wrapped_range(cz, z, sz);
+    for (int kz = 0; kz < 3; ++kz)
+      for (int ky = 0; ky < 3; ++ky) {
+        const int row = (z[kz] * per_side_ + y[ky]) * per_side_;
+        for (int kx = 0; kx < 3; ++kx) f(head_[row + x[kx]], Vec3(sx[kx], sy[ky], sz[kz]));
+      }
+  }
+  int32_t next(int32_t j) const { return next_[j]; }
+
   std::size_t memory_bytes() const {
     return head_.capacity() * sizeof(int32_t) + next_.capacity() * sizeof(int32_t) +
            prev_.capacity() * sizeof(int32_t) + cell_.capacity() * sizeof(uint32_t);

@@ -5,8 +5,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/prediction.hpp"
 #include "core/random.hpp"
+#include "core/random_batch.hpp"
+#include "core/rotation.hpp"
 
 namespace edbd {
 
@@ -46,27 +47,27 @@ double choose_neighbour_skin(const ParticleState& s, const Box& box, double skin
 }  // namespace
 
 Simulation::Simulation(ParticleState particles, Box box, SimulationOptions options)
-    : state_(std::move(particles)),
-      box_(box),
+    : box_(box),
       options_(std::move(options)),
-      skin_(choose_neighbour_skin(state_, box_, options_.neighbour_skin)),
-      cells_(box_, max_contact_distance(state_) + skin_, state_.size()),
-      neighbours_(state_.size(), 16),
-      queue_(&event_time_) {
-  state_.check_consistent();
+      skin_(choose_neighbour_skin(particles, box_, options_.neighbour_skin)),
+      cells_(box_, max_contact_distance(particles) + skin_, particles.size()),
+      neighbours_(particles.size(), 16),
+      calendar_(&event_time_) {
+  particles.check_consistent();
   check_options(options_);
-  const std::size_t n = state_.size();
+  const std::size_t n = particles.size();
   if (n < 2) throw std::invalid_argument("a simulation needs at least two particles");
   if (n >= no_event / 2) throw std::invalid_argument("too many particles");
-  now_ = state_.local_time[0];
-  for (double t : state_.local_time)
+  now_ = particles.local_time[0];
+  for (double t : particles.local_time)
     if (t != now_) throw std::invalid_argument("all particles must start at the same time");
+  take_particles(std::move(particles));
   orientation_reference_ = now_;
   initialise_flags();
   list_centre_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
-    state_.position[i] = box_.wrap(state_.position[i]);
-    list_centre_[i] = state_.position[i];
+    kin_[i].position = box_.wrap(kin_[i].position);
+    list_centre_[i] = kin_[i].position;
     cells_.insert(i, cells_.cell_at(list_centre_[i]));
   }
   check_no_overlaps();
@@ -83,7 +84,44 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
         static_cast<uint64_t>(std::floor(now_ / options_.translational_redraw_interval)) + 1;
     horizon_ = static_cast<double>(next_redraw_index_) * options_.translational_redraw_interval;
   }
+  initialise_redraws();
   predict_all();
+}
+
+void Simulation::initialise_redraws() {
+  if (std::isfinite(options_.translational_redraw_interval) || !spin_epoch_.empty())
+    redraw_normals_.assign(3 * size(), 0.0);
+  if (spin_epoch_.empty()) return;
+  // Rotational redraws are executed for all particles at once at each k dt_r (bit for bit what
+  // each particle's lazy advance would do); a particle lagging behind (possible only in a
+  // checkpoint of an older version) catches up lazily at the first one.
+  next_spin_redraw_ = *std::min_element(spin_epoch_.begin(), spin_epoch_.end()) + 1;
+  spin_redraw_time_ = static_cast<double>(next_spin_redraw_) * options_.rotational_redraw_interval;
+}
+
+void Simulation::take_particles(ParticleState&& s) {
+  const std::size_t n = s.size();
+  kin_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) kin_[i] = {s.position[i], s.local_time[i], s.velocity[i], s.radius[i]};
+  image_ = std::move(s.image);
+  mass_ = std::move(s.mass);
+  inertia_ = std::move(s.inertia);
+  spin_ = std::move(s.spin);
+  orientation_ = std::move(s.orientation);
+}
+
+ParticleState Simulation::lazy_state() const {
+  ParticleState s;
+  const std::size_t n = size();
+  s.position.resize(n), s.velocity.resize(n), s.local_time.resize(n), s.radius.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.position[i] = kin_[i].position;
+    s.velocity[i] = kin_[i].velocity;
+    s.local_time[i] = kin_[i].local_time;
+    s.radius[i] = kin_[i].radius;
+  }
+  s.image = image_, s.mass = mass_, s.inertia = inertia_, s.spin = spin_, s.orientation = orientation_;
+  return s;
 }
 
 void Simulation::initialise_flags() {
@@ -93,7 +131,7 @@ void Simulation::initialise_flags() {
 
 EngineState Simulation::checkpoint() const {
   EngineState e;
-  e.particles = state_;
+  e.particles = lazy_state();
   e.box_edge = box_.edge;
   e.time = now_;
   e.horizon = horizon_;
@@ -120,16 +158,15 @@ Simulation Simulation::resume(EngineState state, SimulationOptions options) {
 }
 
 Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
-    : state_(std::move(e.particles)),
-      box_(e.box_edge),
+    : box_(e.box_edge),
       options_(std::move(options)),
       skin_(e.skin),
-      cells_(box_, max_contact_distance(state_) + skin_, state_.size()),
-      neighbours_(state_.size(), 16),
-      queue_(&event_time_) {
-  state_.check_consistent();
+      cells_(box_, max_contact_distance(e.particles) + skin_, e.particles.size()),
+      neighbours_(e.particles.size(), 16),
+      calendar_(&event_time_) {
+  e.particles.check_consistent();
   check_options(options_);
-  const std::size_t n = state_.size();
+  const std::size_t n = e.particles.size();
   const auto bad = [](const std::string& what) {
     throw std::invalid_argument("inconsistent checkpoint: " + what);
   };
@@ -144,6 +181,7 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
     bad("rotational redraw data do not match dt_r of the options");
   if (std::isfinite(options_.translational_redraw_interval) != std::isfinite(e.horizon))
     bad("Brownian horizon does not match dt_t of the options");
+  take_particles(std::move(e.particles));
   now_ = e.time;
   horizon_ = e.horizon;
   next_redraw_index_ = e.next_redraw_index;
@@ -151,7 +189,7 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
   list_centre_ = std::move(e.list_centre);
   std::size_t offset = 0;
   for (uint32_t i = 0; i < n; ++i) {
-    if (!(state_.local_time[i] <= now_)) bad("a particle's local time lies after the current time");
+    if (!(kin_[i].local_time <= now_)) bad("a particle's local time lies after the current time");
     if (!(box_.wrap(list_centre_[i]) == list_centre_[i])) bad("list centre outside the box");
     cells_.insert(i, cells_.cell_at(list_centre_[i]));
     if (offset + e.neighbour_count[i] > e.neighbour_ids.size()) bad("neighbour lists truncated");
@@ -173,7 +211,8 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
   counters_ = e.counters;
   initialise_flags();
   check_no_overlaps();
-  queue_.rebuild();
+  initialise_redraws();
+  calendar_.rebuild();
 }
 
 void Simulation::check_no_overlaps() const {
@@ -181,7 +220,7 @@ void Simulation::check_no_overlaps() const {
     cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3&) {
       if (j <= i) return;
       const Vec3 dr = separation(i, j);
-      const double sigma = state_.radius[i] + state_.radius[j];
+      const double sigma = kin_[i].radius + kin_[j].radius;
       if (dr.norm() < sigma * (1.0 - 1e-9))  // touching pairs (rounding) are valid
         throw std::invalid_argument("overlapping particles " + std::to_string(i) + " and " +
                                     std::to_string(j) + ": distance " +
@@ -192,33 +231,12 @@ void Simulation::check_no_overlaps() const {
 
 // ---------------------------------------------------------------- free flight and rotation
 
-void Simulation::rotate_free(Quat& q, const Vec3& w, double dt) const {
-  // physics.md sec. 1: q <- exp(w dt/2) (x) q with the space-frame angular velocity w.
-  const double x2 = 0.25 * w.squaredNorm() * dt * dt;  // (half the rotation angle)^2
-  if (x2 == 0.0) return;
-  double cos_x, sin_x_over_speed;
-  if (x2 < 9e-4) {
-    // Taylor series in x^2, truncation error below x^8/8! < 2e-17: exact to rounding.
-    cos_x = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
-    sin_x_over_speed = 0.5 * dt * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
-  } else {
-    const double x = std::sqrt(x2);
-    cos_x = std::cos(x);
-    sin_x_over_speed = 0.5 * dt * std::sin(x) / x;
-  }
-  const Quat dq(cos_x, sin_x_over_speed * w.x(), sin_x_over_speed * w.y(), sin_x_over_speed * w.z());
-  q = dq * q;
-  // Renormalise with one Newton step for 1/|q| (|q| stays 1 to rounding, so this is exact to
-  // O(eps^2) and needs no square root or division).
-  q.coeffs() *= 1.5 - 0.5 * q.squaredNorm();
-}
-
 void Simulation::advance_rotation(uint32_t i, Quat& q, Vec3& w, uint64_t& epoch, double from,
                                   double to) const {
   const double dt_r = options_.rotational_redraw_interval;
   if (std::isfinite(dt_r)) {
     // Lazy rotational redraws at k dt_r, k > epoch (physics.md sec. 4): w ~ N(0, kT/I).
-    const double width = std::sqrt(options_.kT / state_.inertia[i]);
+    const double width = std::sqrt(options_.kT / inertia_[i]);
     for (double boundary = static_cast<double>(epoch + 1) * dt_r; boundary <= to;
          boundary = static_cast<double>(epoch + 1) * dt_r) {
       rotate_free(q, w, boundary - from);
@@ -232,51 +250,63 @@ void Simulation::advance_rotation(uint32_t i, Quat& q, Vec3& w, uint64_t& epoch,
 }
 
 void Simulation::advance(uint32_t i, double t) {
-  const double from = state_.local_time[i];
+  Kinematics& k = kin_[i];
+  const double from = k.local_time;
   if (t == from) return;
-  state_.position[i] += state_.velocity[i] * (t - from);
+  k.position += k.velocity * (t - from);
   if (spins_change_) {
     uint64_t dummy = 0;
     uint64_t& epoch = spin_epoch_.empty() ? dummy : spin_epoch_[i];
-    advance_rotation(i, state_.orientation[i], state_.spin[i], epoch, from, t);
+    advance_rotation(i, orientation_[i], spin_[i], epoch, from, t);
   }
-  state_.local_time[i] = t;
+  k.local_time = t;
 }
 
 // ---------------------------------------------------------------- neighbour lists
 
 Vec3 Simulation::separation(uint32_t i, uint32_t j) const {
   // Positions stay within skin/2 of folded centres and listed pairs are far closer than L/2.
-  return box_.nearby_image(state_.position[i] + state_.velocity[i] * (now_ - state_.local_time[i]) -
-                           (state_.position[j] + state_.velocity[j] * (now_ - state_.local_time[j])));
+  const Kinematics &a = kin_[i], &b = kin_[j];
+  return box_.nearby_image(a.position + a.velocity * (now_ - a.local_time) -
+                           (b.position + b.velocity * (now_ - b.local_time)));
 }
 
-bool Simulation::centres_within_reach(uint32_t i, uint32_t j, const Vec3& shift) const {
-  const double reach = state_.radius[i] + state_.radius[j] + skin_;
-  return (list_centre_[i] - (list_centre_[j] + shift)).squaredNorm() < reach * reach;
+template <class Accept, class F>
+void Simulation::for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) const {
+  // The list criterion |c_i - (c_j + shift)| < a_i + a_j + skin over the particles of the 27
+  // cells around c_i's cell, in the cell list's order.
+  const Vec3 ci = list_centre_[i];
+  const double ai = kin_[i].radius;
+  cells_.for_each_neighbour_cell(cells_.cell_of(i), [&](int32_t first, const Vec3& shift) {
+    for (int32_t j = first; j != CellList::empty; j = cells_.next(j)) {
+      const Vec3& cj = list_centre_[j];
+      const double dx = ci.x() - (cj.x() + shift.x()), dy = ci.y() - (cj.y() + shift.y()),
+                   dz = ci.z() - (cj.z() + shift.z());
+      const double reach = (ai + kin_[j].radius) + skin_;
+      if ((dx * dx + dy * dy) + dz * dz < reach * reach && accept(static_cast<uint32_t>(j))) f(static_cast<uint32_t>(j));
+    }
+  });
 }
 
 void Simulation::build_all_lists() {
   for (uint32_t i = 0; i < size(); ++i)
-    cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3& shift) {
-      if (j > i && centres_within_reach(i, j, shift)) neighbours_.link(i, j);
-    });
+    for_each_centre_within_reach(i, [i](uint32_t j) { return j > i; },
+                                 [&](uint32_t j) { neighbours_.link(i, j); });
 }
 
 void Simulation::rebuild_list(uint32_t i) {
   // i is at now_; fold it into the box (its centre must be folded for the cell list).
-  Vec3& r = state_.position[i];
+  Vec3& r = kin_[i].position;
   for (int k = 0; k < 3; ++k) {
-    if (r[k] >= box_.edge) r[k] -= box_.edge, ++state_.image[i][k];
-    if (r[k] < 0.0) r[k] += box_.edge, --state_.image[i][k];
-    if (r[k] >= box_.edge) r[k] = 0.0, ++state_.image[i][k];  // -ulp + L rounded up to L
+    if (r[k] >= box_.edge) r[k] -= box_.edge, ++image_[i][k];
+    if (r[k] < 0.0) r[k] += box_.edge, --image_[i][k];
+    if (r[k] >= box_.edge) r[k] = 0.0, ++image_[i][k];  // -ulp + L rounded up to L
   }
   list_centre_[i] = r;
   neighbours_.unlink_all(i);
   cells_.move(i, cells_.cell_at(list_centre_[i]));
-  cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3& shift) {
-    if (j != i && centres_within_reach(i, j, shift)) neighbours_.link(i, j);
-  });
+  for_each_centre_within_reach(i, [i](uint32_t j) { return j != i; },
+                               [&](uint32_t j) { neighbours_.link(i, j); });
   ++counters_.list_rebuilds;
 }
 
@@ -285,8 +315,8 @@ void Simulation::rebuild_list(uint32_t i) {
 double Simulation::list_exit_time(uint32_t i) const {
   // Smallest tau > 0 with |d + v tau| = skin/2, d = r_i - c_i (|d| <= skin/2): the positive
   // root of A tau^2 + 2 B tau + C = 0 with C <= 0, written without cancellation.
-  const Vec3 d = state_.position[i] - list_centre_[i];
-  const Vec3& v = state_.velocity[i];
+  const Vec3 d = kin_[i].position - list_centre_[i];
+  const Vec3& v = kin_[i].velocity;
   const double a = v.squaredNorm();
   if (a == 0.0) return infinity;
   // Cheap exit before the horizon: (|d| + |v| h)^2 <= 2 (d^2 + v^2 h^2) < (skin/2)^2.
@@ -304,16 +334,12 @@ void Simulation::predict(uint32_t i) {
   double best = list_exit_time(i);  // relative to now_
   uint32_t partner = n;
   if (!(now_ + best < horizon_)) best = horizon_ - now_, partner = no_event;
-  const Vec3 ri = state_.position[i];
-  const Vec3 vi = state_.velocity[i];
-  const double ai = state_.radius[i];
-  for (const uint32_t* p = neighbours_.begin(i); p != neighbours_.end(i); ++p) {
-    const uint32_t j = *p;
-    const Vec3 dr = box_.nearby_image(ri - (state_.position[j] + state_.velocity[j] * (now_ - state_.local_time[j])));
-    const double tau = predict_collision_before(dr, vi - state_.velocity[j], ai + state_.radius[j], best);
-    if (tau < best) best = tau, partner = j;
-  }
-  counters_.pair_checks += neighbours_.count(i);
+  const ContactProbe probe{kin_[i].position, kin_[i].velocity, kin_[i].radius, now_, box_.edge};
+  const uint32_t* ids = neighbours_.begin(i);
+  const uint32_t count = neighbours_.count(i);
+  const EarliestContact first = contact_kernels().earliest_after_free_flight(kin_.data(), ids, count, probe, best);
+  if (first.index < count) best = first.tau, partner = ids[first.index];
+  counters_.pair_checks += count;
   event_partner_[i] = partner;
   event_time_[i] = partner == no_event ? infinity : now_ + best;
   if (partner < n) partner_count_[i] = collision_count_[partner];
@@ -330,19 +356,23 @@ void Simulation::predict_all() {
     if (!(now_ + event_time_[i] < horizon_)) event_time_[i] = horizon_ - now_, event_partner_[i] = no_event;
   }
   counters_.predictions += n;
+  uint32_t later[contact_batch];
+  double tau[contact_batch];
   for (uint32_t i = 0; i < n; ++i) {
-    const Vec3 ri = state_.position[i];
-    const Vec3 vi = state_.velocity[i];
-    const double ai = state_.radius[i];
-    for (const uint32_t* p = neighbours_.begin(i); p != neighbours_.end(i); ++p) {
-      const uint32_t j = *p;
-      if (j < i) continue;
-      ++counters_.pair_checks;
-      const Vec3 dr = box_.nearby_image(ri - state_.position[j]);  // all particles are at now_
-      const double deadline = std::max(event_time_[i], event_time_[j]);
-      const double tau = predict_collision_before(dr, vi - state_.velocity[j], ai + state_.radius[j], deadline);
-      if (tau < event_time_[i]) event_time_[i] = tau, event_partner_[i] = j;
-      if (tau < event_time_[j]) event_time_[j] = tau, event_partner_[j] = i;
+    const ContactProbe probe{kin_[i].position, kin_[i].velocity, kin_[i].radius, now_, box_.edge};
+    const uint32_t* p = neighbours_.begin(i);
+    const uint32_t* const end = neighbours_.end(i);
+    while (p != end) {
+      uint32_t m = 0;
+      for (; p != end && m < contact_batch; ++p)
+        if (*p > i) later[m++] = *p;
+      contact_kernels().times_at_now(kin_.data(), later, m, probe, tau);
+      counters_.pair_checks += m;
+      for (uint32_t k = 0; k < m; ++k) {
+        const uint32_t j = later[k];
+        if (tau[k] < event_time_[i]) event_time_[i] = tau[k], event_partner_[i] = j;
+        if (tau[k] < event_time_[j]) event_time_[j] = tau[k], event_partner_[j] = i;
+      }
     }
   }
   for (uint32_t i = 0; i < n; ++i) {
@@ -350,7 +380,7 @@ void Simulation::predict_all() {
     event_time_[i] = partner == no_event ? infinity : now_ + event_time_[i];
     if (partner < n) partner_count_[i] = collision_count_[partner];
   }
-  queue_.rebuild();
+  calendar_.rebuild();
 }
 
 // ---------------------------------------------------------------- events
@@ -359,10 +389,9 @@ void Simulation::execute_collision(uint32_t i, uint32_t j) {
   advance(i, now_);
   advance(j, now_);
   const Vec3 dr = separation(i, j);
-  ContactPair pair{dr.normalized(),       state_.velocity[i], state_.velocity[j],
-                   state_.spin[i],        state_.spin[j],     state_.mass[i],
-                   state_.mass[j],        state_.radius[i],   state_.radius[j],
-                   state_.inertia[i],     state_.inertia[j]};
+  ContactPair pair{dr.normalized(), kin_[i].velocity, kin_[j].velocity, spin_[i],    spin_[j],
+                   mass_[i],         mass_[j],         kin_[i].radius,   kin_[j].radius,
+                   inertia_[i],      inertia_[j]};
   bool elastic = false;
   if (!last_collision_.empty()) {
     elastic = now_ - last_collision_[i] < options_.tc_time || now_ - last_collision_[j] < options_.tc_time;
@@ -370,11 +399,11 @@ void Simulation::execute_collision(uint32_t i, uint32_t j) {
   }
   const Vec3 dp = collision_impulse(elastic ? elastic_limit() : options_.rule, pair);
   const PostCollision after = apply_impulse(pair, dp);
-  state_.velocity[i] = after.velocity_i;
-  state_.velocity[j] = after.velocity_j;
+  kin_[i].velocity = after.velocity_i;
+  kin_[j].velocity = after.velocity_j;
   if (rule_changes_spins_ && !elastic) {  // otherwise only rounding would change the spins
-    state_.spin[i] = after.spin_i;
-    state_.spin[j] = after.spin_j;
+    spin_[i] = after.spin_i;
+    spin_[j] = after.spin_j;
   }
   const auto kinetic_energy = [&](const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj) {
     return 0.5 * (pair.mass_i * vi.squaredNorm() + pair.mass_j * vj.squaredNorm() +
@@ -382,7 +411,7 @@ void Simulation::execute_collision(uint32_t i, uint32_t j) {
   };
   const double energy_before = kinetic_energy(pair.velocity_i, pair.velocity_j, pair.spin_i, pair.spin_j);
   const double energy_after =
-      kinetic_energy(after.velocity_i, after.velocity_j, state_.spin[i], state_.spin[j]);
+      kinetic_energy(after.velocity_i, after.velocity_j, spin_[i], spin_[j]);
   counters_.energy_change += energy_after - energy_before;
   counters_.virial += dr.dot(dp);
   counters_.elastic_tc_collisions += elastic;
@@ -390,13 +419,14 @@ void Simulation::execute_collision(uint32_t i, uint32_t j) {
   ++collision_count_[i];
   ++collision_count_[j];
   predict(i);
-  queue_.update(i);
+  calendar_.update(i);
   predict(j);
-  queue_.update(j);
+  calendar_.update(j);
 }
 
 bool Simulation::execute_next_event_before(double t_limit) {
-  const uint32_t i = queue_.top();
+  const uint32_t i = calendar_.top();
+  if (i == EventCalendar::none) return false;
   const double t = event_time_[i];
   if (!(t < t_limit)) return false;
   now_ = t;
@@ -410,28 +440,58 @@ bool Simulation::execute_next_event_before(double t_limit) {
     ++counters_.stale_events;
     advance(i, now_);
     predict(i);
-    queue_.update(i);
+    calendar_.update(i);
     return true;
   }
   advance(i, now_);
   rebuild_list(i);
   predict(i);
-  queue_.update(i);
+  calendar_.update(i);
   return true;
 }
 
 void Simulation::translational_redraw() {
   // physics.md sec. 4: at t_k every velocity component is redrawn from N(0, kT/m_i).
   const uint64_t index = next_redraw_index_++;
-  for (uint32_t i = 0; i < size(); ++i) {
-    advance(i, now_);
-    RandomStream rng(options_.seed, make_stream_id(RandomPurpose::translational_redraw, index), i);
-    const double width = std::sqrt(options_.kT / state_.mass[i]);
-    for (int k = 0; k < 3; ++k) state_.velocity[i][k] = width * rng.normal();
+  const auto n = static_cast<uint32_t>(size());
+  for (uint32_t i = 0; i < n; ++i) advance(i, now_);
+  redraw_normals_.resize(3 * std::size_t{n});
+  normal_triples(options_.seed, make_stream_id(RandomPurpose::translational_redraw, index), 0, n,
+                 redraw_normals_.data());
+  for (uint32_t i = 0; i < n; ++i) {
+    const double width = std::sqrt(options_.kT / mass_[i]);
+    for (int k = 0; k < 3; ++k) kin_[i].velocity[k] = width * redraw_normals_[3 * i + k];
   }
   ++counters_.translational_redraws;
   horizon_ = static_cast<double>(next_redraw_index_) * options_.translational_redraw_interval;
   predict_all();
+}
+
+void Simulation::rotational_redraw() {
+  // physics.md sec. 4: at t = k dt_r every spin component is redrawn from N(0, kT/I_i); every
+  // particle is brought to t (the lazy advance() would apply the same redraw when it first
+  // passes t; done here for all at once, in vector lanes).
+  const uint64_t index = next_spin_redraw_++;
+  const auto n = static_cast<uint32_t>(size());
+  normal_triples(options_.seed, make_stream_id(RandomPurpose::rotational_redraw, index), 0, n,
+                 redraw_normals_.data());
+  sweep_spin_redraw({kin_.data(), orientation_.data(), spin_.data(), spin_epoch_.data(),
+                     inertia_.data(), redraw_normals_.data(), options_.kT, now_, index},
+                    n);
+  for (uint32_t i = 0; i < n; ++i)
+    if (spin_epoch_[i] < index) advance(i, now_);  // lagging (see initialise_redraws)
+  spin_redraw_time_ = static_cast<double>(next_spin_redraw_) * options_.rotational_redraw_interval;
+}
+
+bool Simulation::execute_redraw_until(double t_limit) {
+  const double t = std::min(spin_redraw_time_, horizon_);
+  if (!(t <= t_limit)) return false;
+  now_ = t;
+  if (spin_redraw_time_ <= horizon_)
+    rotational_redraw();  // first where both fall together (they are independent)
+  else
+    translational_redraw();
+  return true;
 }
 
 void Simulation::run_until(double t_end) { run_until(t_end, UINT64_MAX); }
@@ -444,13 +504,11 @@ bool Simulation::run_until(double t_end, uint64_t max_collisions) {
                              ? UINT64_MAX
                              : counters_.collisions + max_collisions;
   for (;;) {
-    const double stop = std::min(t_end, horizon_);
+    const double stop = std::min({t_end, horizon_, spin_redraw_time_});
     while (counters_.collisions < limit && execute_next_event_before(stop)) {
     }
     if (counters_.collisions >= limit) return false;
-    if (horizon_ > t_end) break;
-    now_ = horizon_;
-    translational_redraw();
+    if (!execute_redraw_until(t_end)) break;
   }
   now_ = t_end;
   return true;
@@ -462,12 +520,9 @@ void Simulation::run_collisions(uint64_t count) {
   const uint64_t patience = 1000 * size() + 100000;
   uint64_t events_since_collision = 0, last = counters_.collisions;
   while (counters_.collisions < target) {
-    if (!execute_next_event_before(horizon_)) {
-      if (!std::isfinite(horizon_))
-        throw std::runtime_error("run_collisions: no further event (all particles at rest?)");
-      now_ = horizon_;
-      translational_redraw();
-    }
+    if (!execute_next_event_before(std::min(horizon_, spin_redraw_time_)) &&
+        !execute_redraw_until(infinity))
+      throw std::runtime_error("run_collisions: no further event (all particles at rest?)");
     if (counters_.collisions != last) {
       last = counters_.collisions, events_since_collision = 0;
     } else if (++events_since_collision > patience) {
@@ -481,38 +536,40 @@ void Simulation::run_collisions(uint64_t count) {
 // ---------------------------------------------------------------- observation
 
 Vec3 Simulation::position(uint32_t i) const {
-  return box_.wrap(state_.position[i] + state_.velocity[i] * (now_ - state_.local_time[i]));
+  const Kinematics& k = kin_[i];
+  return box_.wrap(k.position + k.velocity * (now_ - k.local_time));
 }
 
 Vec3 Simulation::unwrapped_position(uint32_t i) const {
-  const auto& img = state_.image[i];
-  return state_.position[i] + state_.velocity[i] * (now_ - state_.local_time[i]) +
+  const auto& img = image_[i];
+  const Kinematics& k = kin_[i];
+  return k.position + k.velocity * (now_ - k.local_time) +
          box_.edge * Vec3(img[0], img[1], img[2]);
 }
 
 Vec3 Simulation::spin(uint32_t i) const {
-  Quat q = state_.orientation[i];
-  Vec3 w = state_.spin[i];
+  Quat q = orientation_[i];
+  Vec3 w = spin_[i];
   if (spin_epoch_.empty()) return w;
   uint64_t epoch = spin_epoch_[i];
-  advance_rotation(i, q, w, epoch, state_.local_time[i], now_);
+  advance_rotation(i, q, w, epoch, kin_[i].local_time, now_);
   return w;
 }
 
 Quat Simulation::orientation(uint32_t i) const {
-  Quat q = state_.orientation[i];
-  Vec3 w = state_.spin[i];
+  Quat q = orientation_[i];
+  Vec3 w = spin_[i];
   if (!spins_change_) {
     rotate_free(q, w, now_ - orientation_reference_);
     return q;
   }
   uint64_t epoch = spin_epoch_.empty() ? 0 : spin_epoch_[i];
-  advance_rotation(i, q, w, epoch, state_.local_time[i], now_);
+  advance_rotation(i, q, w, epoch, kin_[i].local_time, now_);
   return q;
 }
 
 ParticleState Simulation::snapshot() const {
-  ParticleState s = state_;
+  ParticleState s = lazy_state();
   for (uint32_t i = 0; i < size(); ++i) {
     const Vec3 r = unwrapped_position(i);
     s.position[i] = box_.wrap(r);
@@ -527,19 +584,19 @@ ParticleState Simulation::snapshot() const {
 
 double Simulation::translational_kinetic_energy() const {
   double e = 0.0;
-  for (uint32_t i = 0; i < size(); ++i) e += 0.5 * state_.mass[i] * state_.velocity[i].squaredNorm();
+  for (uint32_t i = 0; i < size(); ++i) e += 0.5 * mass_[i] * kin_[i].velocity.squaredNorm();
   return e;
 }
 
 double Simulation::rotational_kinetic_energy() const {
   double e = 0.0;
-  for (uint32_t i = 0; i < size(); ++i) e += 0.5 * state_.inertia[i] * spin(i).squaredNorm();
+  for (uint32_t i = 0; i < size(); ++i) e += 0.5 * inertia_[i] * spin(i).squaredNorm();
   return e;
 }
 
 Vec3 Simulation::total_momentum() const {
   Vec3 p = Vec3::Zero();
-  for (uint32_t i = 0; i < size(); ++i) p += state_.mass[i] * state_.velocity[i];
+  for (uint32_t i = 0; i < size(); ++i) p += mass_[i] * kin_[i].velocity;
   return p;
 }
 
@@ -548,7 +605,7 @@ double Simulation::min_separation_ratio() const {
   for (uint32_t i = 0; i < size(); ++i) {
       cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3&) {
       if (j <= i) return;
-      ratio = std::min(ratio, separation(i, j).norm() / (state_.radius[i] + state_.radius[j]));
+      ratio = std::min(ratio, separation(i, j).norm() / (kin_[i].radius + kin_[j].radius));
     });
   }
   return ratio;
@@ -556,14 +613,11 @@ double Simulation::min_separation_ratio() const {
 
 std::size_t Simulation::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  const ParticleState& s = state_;
-  return bytes(s.position) + bytes(s.velocity) + bytes(s.local_time) + bytes(s.image) +
-         bytes(s.radius) + bytes(s.mass) + bytes(s.inertia) + bytes(s.spin) +
-         bytes(s.orientation) + cells_.memory_bytes() + bytes(list_centre_) +
-         neighbours_.memory_bytes() + bytes(event_time_) +
-         bytes(event_partner_) + bytes(partner_count_) + bytes(collision_count_) +
-         bytes(last_collision_) + bytes(spin_epoch_) + queue_.memory_bytes() +
-         sizeof(*this);
+  return bytes(redraw_normals_) + bytes(kin_) + bytes(image_) + bytes(mass_) + bytes(inertia_) + bytes(spin_) +
+         bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) +
+         neighbours_.memory_bytes() + bytes(event_time_) + bytes(event_partner_) +
+         bytes(partner_count_) + bytes(collision_count_) + bytes(last_collision_) +
+         bytes(spin_epoch_) + calendar_.memory_bytes() + sizeof(*this);
 }
 
 }  // namespace edbd

@@ -9,23 +9,28 @@
 // list is rebuilt from a cell list of the centres (centres move only then: no cell crossings).
 //
 // Event scheme: each particle holds exactly one pending event, its earliest collision or list
-// exit, in an indexed heap. A collision event stores the partner's collision counter at
-// prediction time; if the partner collided since, the event is stale and the particle is simply
-// re-predicted (it is never executed). Free flight is lazy: a particle's position is valid at
-// its own local time and is advanced only when it takes part in an event.
+// exit, in a bucket calendar ordered by (time, particle id) (event_calendar.hpp). A collision
+// event stores the partner's collision counter at prediction time; if the partner collided since,
+// the event is stale and the particle is simply re-predicted (it is never executed). Free flight
+// is lazy: a particle's position is valid at its own local time and is advanced only when it
+// takes part in an event. Predictions run batched over a particle's list (contact_kernel.hpp);
+// each particle's data for them is one 64-byte record, the rest is kept apart.
 //
 // Brownian mode: every dt_t all particles are brought to the redraw time, all velocities are
 // redrawn and all events re-predicted; predictions never look past the next redraw (the
-// horizon). Rotational redraws every dt_r on their own clock are applied lazily per particle
-// from a counter-based generator (seed, redraw index, particle id), so no global event is
-// needed and any restart reproduces the same draws.
+// horizon). Rotational redraws every dt_r: all particles are brought to the redraw time and
+// their spins redrawn (rotation.hpp); events stay valid (spins do not move centres). The normals
+// come from a counter-based generator (seed, redraw index, particle id), drawn in batches
+// (random_batch.hpp), so any restart reproduces the same draws.
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "core/box.hpp"
 #include "core/cell_list.hpp"
 #include "core/collision_rules.hpp"
-#include "core/event_queue.hpp"
+#include "core/contact_kernel.hpp"
+#include "core/event_calendar.hpp"
 #include "core/neighbour_lists.hpp"
 #include "core/particles.hpp"
 
@@ -95,7 +100,7 @@ class Simulation {
   void run_collisions(uint64_t count);
 
   double time() const { return now_; }
-  std::size_t size() const { return state_.size(); }
+  std::size_t size() const { return kin_.size(); }
   const Box& box() const { return box_; }
   const SimulationOptions& options() const { return options_; }
   const SimulationCounters& counters() const { return counters_; }
@@ -105,12 +110,12 @@ class Simulation {
   // Observation at time(): none of these change the trajectory.
   Vec3 position(uint32_t i) const;            // folded into the box
   Vec3 unwrapped_position(uint32_t i) const;
-  Vec3 velocity(uint32_t i) const { return state_.velocity[i]; }
+  Vec3 velocity(uint32_t i) const { return kin_[i].velocity; }
   Vec3 spin(uint32_t i) const;
   Quat orientation(uint32_t i) const;
-  double mass(uint32_t i) const { return state_.mass[i]; }
-  double radius(uint32_t i) const { return state_.radius[i]; }
-  double inertia(uint32_t i) const { return state_.inertia[i]; }
+  double mass(uint32_t i) const { return mass_[i]; }
+  double radius(uint32_t i) const { return kin_[i].radius; }
+  double inertia(uint32_t i) const { return inertia_[i]; }
   double translational_kinetic_energy() const;
   double rotational_kinetic_energy() const;
   Vec3 total_momentum() const;
@@ -120,7 +125,7 @@ class Simulation {
   // orientations advanced (what a plain state file stores).
   ParticleState snapshot() const;
   // The lazy internal state (positions at local times), for checkpoints.
-  const ParticleState& lazy_state() const { return state_; }
+  ParticleState lazy_state() const;
   // Memory held by the engine, for the benchmark's bytes-per-particle figure.
   std::size_t memory_bytes() const;
 
@@ -128,10 +133,10 @@ class Simulation {
   static constexpr uint32_t no_event = UINT32_MAX;
   struct ResumeTag {};
   Simulation(ResumeTag, EngineState state, SimulationOptions options);
+  void take_particles(ParticleState&& s);            // into the hot/cold layout
   void initialise_flags();
 
   void advance(uint32_t i, double t);                 // free flight of i to time t
-  void rotate_free(Quat& q, const Vec3& w, double dt) const;
   void advance_rotation(uint32_t i, Quat& q, Vec3& w, uint64_t& epoch, double from,
                         double to) const;
   void predict(uint32_t i);                           // earliest event of i from now_
@@ -140,13 +145,23 @@ class Simulation {
   bool execute_next_event_before(double t_limit);     // false when no event before t_limit
   void execute_collision(uint32_t i, uint32_t j);
   void rebuild_list(uint32_t i);                      // centre of i to its position, new list
-  bool centres_within_reach(uint32_t i, uint32_t j, const Vec3& shift) const;  // list criterion
+  // Calls f(j) for every accepted j whose list centre is within reach of i's (list criterion).
+  template <class Accept, class F>
+  void for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) const;
+  void initialise_redraws();
+  bool execute_redraw_until(double t_limit);          // the next global redraw, if <= t_limit
   void translational_redraw();
+  void rotational_redraw();
   void predict_all();
   void build_all_lists();
   void check_no_overlaps() const;
 
-  ParticleState state_;
+  // Particle data: the hot record (contact_kernel.hpp) and, apart, what events rarely read.
+  std::vector<Kinematics> kin_;
+  std::vector<std::array<int32_t, 3>> image_;  // box crossings, for unwrapped positions
+  std::vector<double> mass_, inertia_;
+  std::vector<Vec3> spin_;                    // at local time
+  std::vector<Quat> orientation_;             // at local time (or orientation_reference_)
   Box box_;
   SimulationOptions options_;
   double skin_;                               // in length units
@@ -159,11 +174,14 @@ class Simulation {
   std::vector<uint32_t> collision_count_;
   std::vector<double> last_collision_;        // only with the TC model
   std::vector<uint64_t> spin_epoch_;          // index of the last rotational redraw applied
-  EventQueue queue_;
+  std::vector<double> redraw_normals_;        // Brownian redraws, 3 per particle
+  EventCalendar calendar_;
   SimulationCounters counters_;
   double now_ = 0.0;
   double horizon_ = infinity;                 // predictions never reach past this time
   uint64_t next_redraw_index_ = 1;            // next translational redraw at index * dt_t
+  uint64_t next_spin_redraw_ = 1;             // next rotational redraw at index * dt_r
+  double spin_redraw_time_ = infinity;        // next_spin_redraw_ * dt_r
   bool rule_changes_spins_ = false;
   bool spins_change_ = false;                 // orientations tracked per particle
   double orientation_reference_ = 0.0;        // where spins never change: q valid here

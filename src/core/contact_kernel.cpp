@@ -1,0 +1,197 @@
+// Variants of the batched contact-time kernel (contact_kernel.hpp). This file is compiled with
+// -fno-trapping-math (floating-point values unchanged; it lets the compiler evaluate both arms
+// of the selects below, i.e. vectorise), see src/CMakeLists.txt.
+#include "core/contact_kernel.hpp"
+
+#include <cmath>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
+namespace edbd {
+
+namespace {
+
+// One body for all variants; inlined into each target-specific wrapper below.
+template <bool all_at_now>
+[[gnu::always_inline]] inline void contact_times_body(const Kinematics* kin, const uint32_t* ids,
+                                                      uint32_t count, const ContactProbe& p,
+                                                      double* tau) {
+  double x[contact_batch], y[contact_batch], z[contact_batch], t[contact_batch];
+  double vx[contact_batch], vy[contact_batch], vz[contact_batch], a[contact_batch];
+  for (uint32_t k = 0; k < count; ++k) {  // gather (not vectorisable: records)
+    const Kinematics& q = kin[ids[k]];
+    x[k] = q.position.x(), y[k] = q.position.y(), z[k] = q.position.z(), t[k] = q.local_time;
+    vx[k] = q.velocity.x(), vy[k] = q.velocity.y(), vz[k] = q.velocity.z(), a[k] = q.radius;
+  }
+  const double rx = p.position.x(), ry = p.position.y(), rz = p.position.z();
+  const double wx = p.velocity.x(), wy = p.velocity.y(), wz = p.velocity.z();
+  const double edge = p.box_edge, half = 0.5 * edge, now = p.now, ai = p.radius;
+  for (uint32_t k = 0; k < count; ++k) {
+    double px = x[k], py = y[k], pz = z[k];
+    if constexpr (!all_at_now) {
+      const double dt = now - t[k];  // free flight to now (Simulation::advance)
+      px = px + vx[k] * dt, py = py + vy[k] * dt, pz = pz + vz[k] * dt;
+    }
+    double dx = rx - px, dy = ry - py, dz = rz - pz;
+    // Box::nearby_image, one component after the other
+    dx = dx > half ? dx - edge : dx, dx = dx < -half ? dx + edge : dx;
+    dy = dy > half ? dy - edge : dy, dy = dy < -half ? dy + edge : dy;
+    dz = dz > half ? dz - edge : dz, dz = dz < -half ? dz + edge : dz;
+    const double ux = wx - vx[k], uy = wy - vy[k], uz = wz - vz[k], sigma = ai + a[k];
+    // predict_collision: b = dr.dv, c = |dr|^2 - sigma^2, disc = b^2 - |dv|^2 c
+    const double b = (dx * ux + dy * uy) + dz * uz;
+    const double c = ((dx * dx + dy * dy) + dz * dz) - sigma * sigma;
+    const double disc = b * b - ((ux * ux + uy * uy) + uz * uz) * c;
+    const double root = c / (std::sqrt(disc < 0.0 ? 0.0 : disc) - b);  // = c/(-b + sqrt(disc))
+    double tk = disc < 0.0 ? infinity : root;
+    tk = c <= 0.0 ? 0.0 : tk;
+    tau[k] = b >= 0.0 ? infinity : tk;
+  }
+}
+
+void contact_times_at_now_sse2(const Kinematics* kin, const uint32_t* ids, uint32_t count,
+                               const ContactProbe& p, double* tau) {
+  contact_times_body<true>(kin, ids, count, p, tau);
+}
+
+EarliestContact earliest_contact_sse2(const Kinematics* kin, const uint32_t* ids, uint32_t count,
+                                      const ContactProbe& p, double deadline) {
+  EarliestContact best{deadline, count};
+  double tau[contact_batch];
+  for (uint32_t first = 0; first < count; first += contact_batch) {
+    const uint32_t m = count - first < contact_batch ? count - first : contact_batch;
+    contact_times_body<false>(kin, ids + first, m, p, tau);
+    for (uint32_t k = 0; k < m; ++k)
+      if (tau[k] < best.tau) best = {tau[k], first + k};
+  }
+  return best;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define EDBD_HAVE_AVX2_VARIANT 1
+#define EDBD_AVX2 __attribute__((target("avx2"), always_inline)) inline
+// Box::nearby_image of one component.
+EDBD_AVX2 __m256d nearby_image_avx2(__m256d d, __m256d edge, __m256d half, __m256d minus_half) {
+  d = _mm256_blendv_pd(d, _mm256_sub_pd(d, edge), _mm256_cmp_pd(d, half, _CMP_GT_OQ));
+  return _mm256_blendv_pd(d, _mm256_add_pd(d, edge), _mm256_cmp_pd(d, minus_half, _CMP_LT_OQ));
+}
+// (a0 b0 + a1 b1) + a2 b2, the order of Eigen's 3-vector dot product.
+EDBD_AVX2 __m256d dot_avx2(__m256d a0, __m256d a1, __m256d a2, __m256d b0, __m256d b1, __m256d b2) {
+  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a0, b0), _mm256_mul_pd(a1, b1)), _mm256_mul_pd(a2, b2));
+}
+// Rows r[0..3] -> columns c0..c3 of a 4 x 4 block.
+EDBD_AVX2 void transpose_avx2(const __m256d (&r)[4], __m256d& c0, __m256d& c1, __m256d& c2, __m256d& c3) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+  c0 = _mm256_permute2f128_pd(t0, t2, 0x20), c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  c1 = _mm256_permute2f128_pd(t1, t3, 0x20), c3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+// Contact times of four candidates q[0..3]: their records are loaded whole (two 32-byte halves
+// each) and transposed into (x0..x3), (y0..y3), ...; then the operations of
+// contact_times_body, in its order, on four lanes.
+template <bool all_at_now>
+EDBD_AVX2 __m256d contact_block_avx2(const Kinematics* const (&q)[4], const ContactProbe& p) {
+  const __m256d edge = _mm256_set1_pd(p.box_edge), half = _mm256_set1_pd(0.5 * p.box_edge);
+  const __m256d minus_half = _mm256_set1_pd(-(0.5 * p.box_edge));
+  const __m256d zero = _mm256_setzero_pd(), inf = _mm256_set1_pd(infinity);
+  __m256d lo[4], hi[4];
+  for (int l = 0; l < 4; ++l) {
+    lo[l] = _mm256_load_pd(&q[l]->position.x());  // x, y, z, local time
+    hi[l] = _mm256_load_pd(&q[l]->velocity.x());  // vx, vy, vz, radius
+  }
+  __m256d px, py, pz, t, vx, vy, vz, a;
+  transpose_avx2(lo, px, py, pz, t);
+  transpose_avx2(hi, vx, vy, vz, a);
+  if constexpr (!all_at_now) {
+    const __m256d dt = _mm256_sub_pd(_mm256_set1_pd(p.now), t);
+    px = _mm256_add_pd(px, _mm256_mul_pd(vx, dt));
+    py = _mm256_add_pd(py, _mm256_mul_pd(vy, dt));
+    pz = _mm256_add_pd(pz, _mm256_mul_pd(vz, dt));
+  }
+  const __m256d dx = nearby_image_avx2(_mm256_sub_pd(_mm256_set1_pd(p.position.x()), px), edge, half, minus_half);
+  const __m256d dy = nearby_image_avx2(_mm256_sub_pd(_mm256_set1_pd(p.position.y()), py), edge, half, minus_half);
+  const __m256d dz = nearby_image_avx2(_mm256_sub_pd(_mm256_set1_pd(p.position.z()), pz), edge, half, minus_half);
+  const __m256d ux = _mm256_sub_pd(_mm256_set1_pd(p.velocity.x()), vx);
+  const __m256d uy = _mm256_sub_pd(_mm256_set1_pd(p.velocity.y()), vy);
+  const __m256d uz = _mm256_sub_pd(_mm256_set1_pd(p.velocity.z()), vz);
+  const __m256d sigma = _mm256_add_pd(_mm256_set1_pd(p.radius), a);
+  const __m256d b = dot_avx2(dx, dy, dz, ux, uy, uz);
+  const __m256d c = _mm256_sub_pd(dot_avx2(dx, dy, dz, dx, dy, dz), _mm256_mul_pd(sigma, sigma));
+  const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(dot_avx2(ux, uy, uz, ux, uy, uz), c));
+  const __m256d negative = _mm256_cmp_pd(disc, zero, _CMP_LT_OQ);
+  const __m256d root = _mm256_div_pd(c, _mm256_sub_pd(_mm256_sqrt_pd(_mm256_blendv_pd(disc, zero, negative)), b));
+  __m256d tk = _mm256_blendv_pd(root, inf, negative);
+  tk = _mm256_blendv_pd(tk, zero, _mm256_cmp_pd(c, zero, _CMP_LE_OQ));
+  return _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(b, zero, _CMP_GE_OQ));
+}
+
+// Candidates k .. k+3; past the end, candidate ids[0] fills the lanes (results unused).
+EDBD_AVX2 void block_records(const Kinematics* kin, const uint32_t* ids, uint32_t count, uint32_t k,
+                             const Kinematics* (&q)[4]) {
+  for (uint32_t l = 0; l < 4; ++l) q[l] = kin + ids[k + l < count ? k + l : 0];
+}
+
+__attribute__((target("avx2"))) void contact_times_at_now_avx2(const Kinematics* kin, const uint32_t* ids,
+                                                               uint32_t count, const ContactProbe& p,
+                                                               double* tau) {
+  for (uint32_t k = 0; k < count; k += 4) {
+    const Kinematics* q[4];
+    block_records(kin, ids, count, k, q);
+    alignas(32) double out[4];
+    _mm256_store_pd(out, contact_block_avx2<true>(q, p));
+    for (uint32_t l = 0; l < 4 && k + l < count; ++l) tau[k + l] = out[l];
+  }
+}
+
+// Per lane the first strict minimum (earlier blocks first), then the smallest index among the
+// lanes' equal minima: the first minimum in list order.
+__attribute__((target("avx2"))) EarliestContact earliest_contact_avx2(const Kinematics* kin, const uint32_t* ids,
+                                                                      uint32_t count, const ContactProbe& p,
+                                                                      double deadline) {
+  __m256d best = _mm256_set1_pd(deadline), index = _mm256_set1_pd(static_cast<double>(count));
+  __m256d lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+  const __m256d four = _mm256_set1_pd(4.0), end = _mm256_set1_pd(static_cast<double>(count));
+  const __m256d inf = _mm256_set1_pd(infinity);
+  for (uint32_t k = 0; k < count; k += 4, lane = _mm256_add_pd(lane, four)) {
+    const Kinematics* q[4];
+    block_records(kin, ids, count, k, q);
+    __m256d tk = contact_block_avx2<false>(q, p);
+    tk = _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(lane, end, _CMP_GE_OQ));  // past the end
+    const __m256d earlier = _mm256_cmp_pd(tk, best, _CMP_LT_OQ);
+    best = _mm256_blendv_pd(best, tk, earlier);
+    index = _mm256_blendv_pd(index, lane, earlier);
+  }
+  alignas(32) double b[4], x[4];
+  _mm256_store_pd(b, best);
+  _mm256_store_pd(x, index);
+  EarliestContact e{b[0], static_cast<uint32_t>(x[0])};
+  for (int l = 1; l < 4; ++l)
+    if (b[l] < e.tau || (b[l] == e.tau && static_cast<uint32_t>(x[l]) < e.index)) e = {b[l], static_cast<uint32_t>(x[l])};
+  return e;
+}
+#endif
+
+const ContactKernels sse2_kernels{"sse2", contact_times_at_now_sse2, earliest_contact_sse2};
+#ifdef EDBD_HAVE_AVX2_VARIANT
+const ContactKernels avx2_kernels{"avx2", contact_times_at_now_avx2, earliest_contact_avx2};
+#endif
+
+}  // namespace
+
+std::vector<ContactKernels> available_contact_kernels() {
+  std::vector<ContactKernels> v{sse2_kernels};
+#ifdef EDBD_HAVE_AVX2_VARIANT
+  if (__builtin_cpu_supports("avx2")) v.push_back(avx2_kernels);
+#endif
+  return v;
+}
+
+const ContactKernels& contact_kernels() {
+  static const ContactKernels chosen = available_contact_kernels().back();
+  return chosen;
+}
+
+}  // namespace edbd

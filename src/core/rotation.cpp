@@ -1,0 +1,160 @@
+// Free rotation and the rotational redraw sweep (rotation.hpp).
+#include "core/rotation.hpp"
+
+#include <cmath>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define EDBD_HAVE_AVX2_VARIANT 1
+#endif
+
+namespace edbd {
+
+void rotate_free(Quat& q, const Vec3& w, double dt) {
+  // physics.md sec. 1: q <- exp(w dt/2) (x) q with the space-frame angular velocity w.
+  const double x2 = 0.25 * w.squaredNorm() * dt * dt;  // (half the rotation angle)^2
+  if (x2 == 0.0) return;
+  double cos_x, sin_x_over_speed;
+  if (x2 < 9e-4) {
+    // Taylor series in x^2, truncation error below x^8/8! < 2e-17: exact to rounding.
+    cos_x = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
+    sin_x_over_speed = 0.5 * dt * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
+  } else {
+    const double x = std::sqrt(x2);
+    cos_x = std::cos(x);
+    sin_x_over_speed = 0.5 * dt * std::sin(x) / x;
+  }
+  const Quat dq(cos_x, sin_x_over_speed * w.x(), sin_x_over_speed * w.y(), sin_x_over_speed * w.z());
+  q = dq * q;
+  // Renormalise with one Newton step for 1/|q| (|q| stays 1 to rounding, so this is exact to
+  // O(eps^2) and needs no square root or division).
+  q.coeffs() *= 1.5 - 0.5 * q.squaredNorm();
+}
+
+namespace {
+
+// One particle, exactly as Simulation::advance(i, time) does it at the redraw time.
+void sweep_one(const SpinRedrawSweep& s, uint32_t i) {
+  if (s.epoch[i] + 1 != s.index) return;
+  Kinematics& k = s.kin[i];
+  const double from = k.local_time;
+  if (from != s.time) {
+    k.position += k.velocity * (s.time - from);
+    rotate_free(s.orientation[i], s.spin[i], s.time - from);
+  }
+  const double width = std::sqrt(s.kT / s.inertia[i]);
+  for (int c = 0; c < 3; ++c) s.spin[i][c] = width * s.normals[3 * i + c];
+  s.epoch[i] = s.index;
+  k.local_time = s.time;
+}
+
+#ifdef EDBD_HAVE_AVX2_VARIANT
+#define EDBD_AVX2 __attribute__((target("avx2"), always_inline)) inline
+
+EDBD_AVX2 void transpose4(__m256d& a, __m256d& b, __m256d& c, __m256d& d) {
+  const __m256d t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+  const __m256d t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+  a = _mm256_permute2f128_pd(t0, t2, 0x20), c = _mm256_permute2f128_pd(t0, t2, 0x31);
+  b = _mm256_permute2f128_pd(t1, t3, 0x20), d = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+EDBD_AVX2 __m256d add(__m256d a, __m256d b) { return _mm256_add_pd(a, b); }
+EDBD_AVX2 __m256d sub(__m256d a, __m256d b) { return _mm256_sub_pd(a, b); }
+EDBD_AVX2 __m256d mul(__m256d a, __m256d b) { return _mm256_mul_pd(a, b); }
+EDBD_AVX2 __m256d div(__m256d a, __m256d b) { return _mm256_div_pd(a, b); }
+EDBD_AVX2 __m256d broadcast(double x) { return _mm256_set1_pd(x); }
+
+// Four particles i0 .. i0 + 3 that all need the redraw: sweep_one's operations on four lanes
+// (rotate_free's Taylor branch and Eigen's quaternion product, operand for operand). Returns
+// the lanes left to sweep_one: rotation angle too large for the series, or no time elapsed.
+__attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, uint32_t i0) {
+  Kinematics* k = s.kin + i0;
+  __m256d px = _mm256_load_pd(&k[0].position.x()), py = _mm256_load_pd(&k[1].position.x());
+  __m256d pz = _mm256_load_pd(&k[2].position.x()), t = _mm256_load_pd(&k[3].position.x());
+  __m256d vx = _mm256_load_pd(&k[0].velocity.x()), vy = _mm256_load_pd(&k[1].velocity.x());
+  __m256d vz = _mm256_load_pd(&k[2].velocity.x()), radius = _mm256_load_pd(&k[3].velocity.x());
+  transpose4(px, py, pz, t);
+  transpose4(vx, vy, vz, radius);
+  Quat* q = s.orientation + i0;
+  __m256d bx = _mm256_loadu_pd(q[0].coeffs().data()), by = _mm256_loadu_pd(q[1].coeffs().data());
+  __m256d bz = _mm256_loadu_pd(q[2].coeffs().data()), bw = _mm256_loadu_pd(q[3].coeffs().data());
+  transpose4(bx, by, bz, bw);
+  const Vec3* w = s.spin + i0;
+  const __m256d wx = _mm256_set_pd(w[3].x(), w[2].x(), w[1].x(), w[0].x());
+  const __m256d wy = _mm256_set_pd(w[3].y(), w[2].y(), w[1].y(), w[0].y());
+  const __m256d wz = _mm256_set_pd(w[3].z(), w[2].z(), w[1].z(), w[0].z());
+
+  const __m256d time = broadcast(s.time), dt = sub(time, t);
+  px = add(px, mul(vx, dt)), py = add(py, mul(vy, dt)), pz = add(pz, mul(vz, dt));
+  const __m256d x2 = mul(mul(mul(broadcast(0.25), add(add(mul(wx, wx), mul(wy, wy)), mul(wz, wz))), dt), dt);
+  const __m256d one = broadcast(1.0);
+  const __m256d cos_x = sub(one, mul(div(x2, broadcast(2.0)),
+                                     sub(one, mul(div(x2, broadcast(12.0)), sub(one, div(x2, broadcast(30.0)))))));
+  const __m256d sin_x_over_speed =
+      mul(mul(broadcast(0.5), dt),
+          sub(one, mul(div(x2, broadcast(6.0)),
+                       sub(one, mul(div(x2, broadcast(20.0)), sub(one, div(x2, broadcast(42.0))))))));
+  const __m256d ax = mul(sin_x_over_speed, wx), ay = mul(sin_x_over_speed, wy), az = mul(sin_x_over_speed, wz);
+  const __m256d aw = cos_x;
+  __m256d rx = sub(add(mul(aw, bx), mul(ay, bz)), sub(mul(az, by), mul(ax, bw)));
+  __m256d ry = add(add(mul(aw, by), mul(ay, bw)), sub(mul(az, bx), mul(ax, bz)));
+  __m256d rz = add(sub(mul(aw, bz), mul(ay, bx)), add(mul(az, bw), mul(ax, by)));
+  __m256d rw = sub(sub(mul(aw, bw), mul(ay, by)), add(mul(az, bz), mul(ax, bx)));
+  const __m256d norm = add(add(mul(rx, rx), mul(rz, rz)), add(mul(ry, ry), mul(rw, rw)));
+  const __m256d f = sub(broadcast(1.5), mul(broadcast(0.5), norm));
+  rx = mul(rx, f), ry = mul(ry, f), rz = mul(rz, f), rw = mul(rw, f);
+
+  // Lanes for the scalar code: dt == 0 (nothing moves) or x2 >= 9e-4 (sin and cos); x2 == 0
+  // (no rotation) keeps q.
+  const __m256d scalar = _mm256_or_pd(_mm256_cmp_pd(dt, _mm256_setzero_pd(), _CMP_EQ_OQ),
+                                      _mm256_cmp_pd(x2, broadcast(9e-4), _CMP_NLT_UQ));
+  const __m256d still = _mm256_cmp_pd(x2, _mm256_setzero_pd(), _CMP_EQ_OQ);
+  rx = _mm256_blendv_pd(rx, bx, still), ry = _mm256_blendv_pd(ry, by, still);
+  rz = _mm256_blendv_pd(rz, bz, still), rw = _mm256_blendv_pd(rw, bw, still);
+  const unsigned left = static_cast<unsigned>(_mm256_movemask_pd(scalar));
+
+  const __m256d inertia = _mm256_loadu_pd(s.inertia + i0);
+  const __m256d width = _mm256_sqrt_pd(div(broadcast(s.kT), inertia));
+  transpose4(px, py, pz, t = time);
+  transpose4(rx, ry, rz, rw);
+  alignas(32) double wd[4];
+  _mm256_store_pd(wd, width);
+  const double* z = s.normals + 3 * std::size_t{i0};
+  const __m256d rows[4] = {px, py, pz, t}, quats[4] = {rx, ry, rz, rw};
+  for (unsigned l = 0; l < 4; ++l) {
+    if (left >> l & 1u) continue;
+    _mm256_store_pd(&k[l].position.x(), rows[l]);
+    _mm256_storeu_pd(q[l].coeffs().data(), quats[l]);
+    for (int c = 0; c < 3; ++c) s.spin[i0 + l][c] = wd[l] * z[3 * l + c];
+    s.epoch[i0 + l] = s.index;
+  }
+  return left;
+}
+
+__attribute__((target("avx2"))) void sweep_avx2(const SpinRedrawSweep& s, uint32_t n) {
+  uint32_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    bool all = true;
+    for (uint32_t l = 0; l < 4; ++l) all = all && s.epoch[i + l] + 1 == s.index;
+    const unsigned left = all ? sweep_four(s, i) : 0xFu;
+    for (unsigned l = 0; l < 4; ++l)
+      if (left >> l & 1u) sweep_one(s, i + l);
+  }
+  for (; i < n; ++i) sweep_one(s, i);
+}
+#endif
+
+}  // namespace
+
+void sweep_spin_redraw_scalar(const SpinRedrawSweep& s, uint32_t n) {
+  for (uint32_t i = 0; i < n; ++i) sweep_one(s, i);
+}
+
+void sweep_spin_redraw(const SpinRedrawSweep& s, uint32_t n) {
+#ifdef EDBD_HAVE_AVX2_VARIANT
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return sweep_avx2(s, n);
+#endif
+  sweep_spin_redraw_scalar(s, n);
+}
+
+}  // namespace edbd

@@ -1,0 +1,145 @@
+// The batched contact-time kernels (src/core/contact_kernel.hpp) against the scalar oracle
+// predict_collision(Box::nearby_image(r_i - r_j), v_i - v_j, a_i + a_j) of prediction.hpp,
+// bit for bit, for every instruction-set variant this CPU runs; and the earliest-contact rule
+// (first minimum in list order, strictly before the deadline).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/contact_kernel.hpp"
+#include "core/prediction.hpp"
+#include "core/random.hpp"
+
+using namespace edbd;
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Random neighbours of a probe in a periodic box: mostly near contact (some touching or
+// overlapping by rounding, some exactly receding), across the periodic boundary, at earlier
+// local times (free flight to now), some at rest.
+struct Scene {
+  Box box{17.3};
+  ContactProbe probe{};
+  std::vector<Kinematics> kin;
+  std::vector<uint32_t> ids;
+};
+
+Scene make_scene(uint64_t seed, uint32_t count, bool all_at_now) {
+  RandomStream rng(seed, make_stream_id(RandomPurpose::general, 21), count);
+  Scene s;
+  const double now = 3.25;
+  s.probe.now = now;
+  s.probe.box_edge = s.box.edge;
+  s.probe.radius = 0.4 + 0.5 * rng.uniform();
+  // Near a corner half the time, so that images matter.
+  for (int k = 0; k < 3; ++k) s.probe.position[k] = rng.uniform() < 0.5 ? 0.3 * rng.uniform() : s.box.edge * rng.uniform();
+  for (int k = 0; k < 3; ++k) s.probe.velocity[k] = 2.0 * rng.normal();
+  for (uint32_t m = 0; m < count; ++m) {
+    Kinematics q{};
+    q.radius = 0.3 + 0.6 * rng.uniform();
+    const double u = rng.uniform();
+    Vec3 dir(rng.normal(), rng.normal(), rng.normal());
+    dir.normalize();
+    const double sigma = s.probe.radius + q.radius;
+    const double distance = u < 0.1 ? sigma : u < 0.15 ? sigma * (1.0 - 1e-15) : sigma * (1.0 + 2.0 * rng.uniform());
+    q.velocity = u < 0.05 ? Vec3::Zero() : Vec3(2.0 * rng.normal(), 2.0 * rng.normal(), 2.0 * rng.normal());
+    if (rng.uniform() < 0.05) q.velocity = s.probe.velocity;  // no relative motion
+    q.local_time = all_at_now ? now : now - 0.2 * rng.uniform();
+    // Position at now, then back to the local time; folded into the box (as the engine keeps it).
+    const Vec3 at_now = s.probe.position - distance * dir;
+    q.position = s.box.wrap(at_now - q.velocity * (now - q.local_time));
+    if (all_at_now) q.position = s.box.wrap(at_now);
+    s.kin.push_back(q);
+    s.ids.push_back(m);
+  }
+  // Shuffle the list order.
+  for (uint32_t m = count; m > 1; --m) std::swap(s.ids[m - 1], s.ids[static_cast<uint32_t>(m * rng.uniform()) % m]);
+  return s;
+}
+
+double oracle(const Scene& s, uint32_t j, bool all_at_now) {
+  const Kinematics& q = s.kin[j];
+  const Vec3 rj = all_at_now ? q.position : Vec3(q.position + q.velocity * (s.probe.now - q.local_time));
+  return predict_collision(s.box.nearby_image(s.probe.position - rj), s.probe.velocity - q.velocity,
+                           s.probe.radius + q.radius);
+}
+
+}  // namespace
+
+TEST_CASE("contact kernel: every variant equals the scalar prediction bit for bit", "[contact kernel]") {
+  const std::vector<ContactKernels> variants = available_contact_kernels();
+  INFO("variants on this CPU: " << variants.size() << ", chosen: " << contact_kernels().name);
+  REQUIRE(!variants.empty());
+  int compared = 0, mismatches = 0, finite = 0, zero = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    const uint32_t count = 1 + static_cast<uint32_t>(seed % contact_batch);
+    for (bool at_now : {true, false}) {
+      const Scene s = make_scene(seed, count, at_now);
+      for (const ContactKernels& v : variants) {
+        // earliest contact, with a deadline that cuts some of the candidates
+        double oracle_best = infinity;
+        for (uint32_t j : s.ids) oracle_best = std::min(oracle_best, oracle(s, j, at_now));
+        for (double deadline : {infinity, 1.5 * oracle_best, oracle_best, 0.5 * oracle_best}) {
+          uint32_t first = count;
+          double best = deadline;
+          for (uint32_t k = 0; k < count; ++k) {
+            const double t = oracle(s, s.ids[k], at_now);
+            if (t < best) best = t, first = k;
+          }
+          if (at_now) continue;  // the earliest-contact kernel always advances its candidates
+          const EarliestContact e = v.earliest_after_free_flight(s.kin.data(), s.ids.data(), count, s.probe, deadline);
+          ++compared;
+          if (e.index != first || !same_bits(e.tau, best)) ++mismatches;
+        }
+        if (at_now) {
+          double tau[contact_batch];
+          v.times_at_now(s.kin.data(), s.ids.data(), count, s.probe, tau);
+          for (uint32_t k = 0; k < count; ++k) {
+            const double t = oracle(s, s.ids[k], true);
+            ++compared;
+            finite += std::isfinite(t) && t > 0;
+            zero += t == 0.0;
+            if (!same_bits(tau[k], t)) ++mismatches;
+          }
+        }
+      }
+    }
+  }
+  INFO(compared << " comparisons, " << finite << " finite positive times, " << zero << " zeros");
+  CHECK(mismatches == 0);
+  CHECK(finite > 500);   // the scenes contain real collisions,
+  CHECK(zero > 50);      // touching pairs,
+  CHECK(compared > 10000);
+}
+
+TEST_CASE("contact kernel: ties go to the first candidate in list order", "[contact kernel]") {
+  // Five identical approaching partners (same contact time, particles 1..5) and a receding one
+  // (particle 0), listed in the order 0, 3, 1, 2, 4, 5: the earliest contact is list position 1,
+  // and none comes before a deadline equal to its time.
+  const Box box(20.0);
+  std::vector<Kinematics> kin;
+  for (int m = 0; m < 6; ++m) {
+    Kinematics q{};
+    q.radius = 0.5;
+    q.position = Vec3(5.0 + 3.0 * (m == 0 ? -1 : 1), 5.0, 5.0);
+    q.velocity = Vec3(m == 0 ? -1.0 : -2.0, 0.0, 0.0);
+    q.local_time = 1.0;
+    kin.push_back(q);
+  }
+  const ContactProbe probe{Vec3(5.0, 5.0, 5.0), Vec3::Zero(), 0.5, 1.0, box.edge};
+  for (const ContactKernels& v : available_contact_kernels()) {
+    const std::vector<uint32_t> order{0, 3, 1, 2, 4, 5};
+    const EarliestContact e = v.earliest_after_free_flight(kin.data(), order.data(), 6, probe, infinity);
+    CHECK(e.index == 1);  // order[1] = 3, the first of the tied partners
+    CHECK(e.tau == 1.0);  // gap 2, closing speed 2
+    const EarliestContact none = v.earliest_after_free_flight(kin.data(), order.data(), 6, probe, 1.0);
+    CHECK(none.index == 6);
+    CHECK(none.tau == 1.0);
+  }
+}

@@ -1,0 +1,99 @@
+// The rotational redraw sweep (src/core/rotation.hpp): the vectorised sweep equals the scalar
+// one bit for bit, and both equal what the lazy per-particle rule does (free flight, free rotation
+// to the redraw time, spin from the stream's normals) -- including particles that rotate by large
+// angles (sin/cos branch), do not rotate, are already at the redraw time, or are not due.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "core/random.hpp"
+#include "core/rotation.hpp"
+
+using namespace edbd;
+
+namespace {
+
+struct Particles {
+  std::vector<Kinematics> kin;
+  std::vector<Quat> orientation;
+  std::vector<Vec3> spin;
+  std::vector<uint64_t> epoch;
+  std::vector<double> inertia, normals;
+  SpinRedrawSweep sweep(double time, uint64_t index) {
+    return {kin.data(), orientation.data(), spin.data(), epoch.data(), inertia.data(), normals.data(), 0.7, time, index};
+  }
+};
+
+Particles make(uint32_t n, double time, uint64_t index, uint64_t seed) {
+  RandomStream rng(seed, make_stream_id(RandomPurpose::general, 31), 0);
+  Particles p;
+  for (uint32_t i = 0; i < n; ++i) {
+    Kinematics k{};
+    for (int c = 0; c < 3; ++c) k.position[c] = 10.0 * rng.uniform(), k.velocity[c] = rng.normal();
+    const double u = rng.uniform();
+    k.local_time = u < 0.05 ? time : time - 0.01 * rng.uniform();  // some already at the redraw time
+    k.radius = 0.5;
+    p.kin.push_back(k);
+    Quat q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    q.normalize();
+    p.orientation.push_back(q);
+    const double speed = u > 0.9 ? 40.0 : u > 0.85 ? 0.0 : 2.0;  // large angles; no rotation
+    p.spin.push_back(speed * Vec3(rng.normal(), rng.normal(), rng.normal()));
+    p.epoch.push_back(rng.uniform() < 0.03 ? index - 2 : index - 1);  // a few not due
+    p.inertia.push_back(0.1 + rng.uniform());
+    for (int c = 0; c < 3; ++c) p.normals.push_back(rng.normal());
+  }
+  return p;
+}
+
+bool same(const Particles& a, const Particles& b) {
+  const std::size_t n = a.kin.size();
+  return std::memcmp(a.kin.data(), b.kin.data(), n * sizeof(Kinematics)) == 0 &&
+         std::memcmp(a.spin.data(), b.spin.data(), n * sizeof(Vec3)) == 0 &&
+         std::memcmp(a.orientation.data(), b.orientation.data(), n * sizeof(Quat)) == 0 && a.epoch == b.epoch;
+}
+
+}  // namespace
+
+TEST_CASE("rotation sweep: vector lanes equal the scalar rule bit for bit", "[rotation sweep]") {
+  const double time = 12.375;
+  const uint64_t index = 4125;
+  for (uint32_t n : {1u, 3u, 4u, 5u, 64u, 1001u}) {
+    const Particles start = make(n, time, index, n);
+    Particles fast = start, scalar = start, lazy = start;
+    sweep_spin_redraw(fast.sweep(time, index), n);
+    sweep_spin_redraw_scalar(scalar.sweep(time, index), n);
+    // The rule written out for one particle at a time (Simulation::advance at the redraw time).
+    int due = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+      if (lazy.epoch[i] + 1 != index) continue;
+      ++due;
+      Kinematics& k = lazy.kin[i];
+      if (k.local_time != time) {
+        k.position += k.velocity * (time - k.local_time);
+        rotate_free(lazy.orientation[i], lazy.spin[i], time - k.local_time);
+      }
+      k.local_time = time;
+      for (int c = 0; c < 3; ++c) lazy.spin[i][c] = std::sqrt(0.7 / lazy.inertia[i]) * lazy.normals[3 * i + c];
+      lazy.epoch[i] = index;
+    }
+    INFO("n = " << n << ", due " << due);
+    CHECK(same(fast, scalar));
+    CHECK(same(scalar, lazy));
+    CHECK(!same(start, fast));  // the comparison can see a change
+  }
+}
+
+TEST_CASE("rotation sweep: free rotation keeps |q| = 1 and turns by |w| dt", "[rotation sweep]") {
+  // About a fixed axis the rotation angle adds up: 1000 small steps equal one large one.
+  const Vec3 w(0.3, -1.1, 0.7);
+  Quat stepped = Quat::Identity(), once = Quat::Identity();
+  for (int k = 0; k < 1000; ++k) rotate_free(stepped, w, 0.002);
+  rotate_free(once, w, 2.0);
+  CHECK(std::abs(stepped.norm() - 1.0) < 1e-14);
+  CHECK(stepped.angularDistance(once) < 1e-12);
+  CHECK(std::abs(once.angularDistance(Quat::Identity()) - w.norm() * 2.0) < 1e-12);
+}
