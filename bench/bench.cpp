@@ -31,6 +31,16 @@ using namespace edbd;
 double g_skin = SimulationOptions{}.neighbour_skin;  // --skin overrides, for tuning
 double g_brownian_time = 1000.0;                     // --brownian-time overrides
 
+// Resident set size of this process now (Linux /proc/self/statm), 0 where unknown.
+double resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0.0;
+  long total = 0, resident = 0;
+  const int got = std::fscanf(f, "%ld %ld", &total, &resident);
+  std::fclose(f);
+  return got == 2 ? static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) : 0.0;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -55,6 +65,7 @@ Simulation newtonian_system(std::size_t n, double phi, uint64_t seed) {
 void newtonian_case(const char* name, std::size_t n_target, double phi,
                     double equilibration_per_particle, double timed_per_particle) {
   const std::size_t n = fcc_size(n_target);
+  const double rss0 = resident_bytes();
   Simulation sim = newtonian_system(n, phi, 42);
   const auto eq0 = std::chrono::steady_clock::now();
   sim.run_collisions(static_cast<uint64_t>(equilibration_per_particle * n));
@@ -63,17 +74,19 @@ void newtonian_case(const char* name, std::size_t n_target, double phi,
   const auto t0 = std::chrono::steady_clock::now();
   sim.run_collisions(static_cast<uint64_t>(timed_per_particle * n));
   const double wall = seconds_since(t0);
+  const double rss = resident_bytes() - rss0;  // the simulation's pages (the start state is freed)
   const auto& c = sim.counters();
   const double per_collision_ns = 1e9 * wall / c.collisions;
   std::printf(
       "case=%s N=%zu phi=%.3f collisions=%llu wall_s=%.3f collisions_per_s=%.4g "
       "ns_per_collision=%.1f bytes_per_particle=%.1f list_rebuilds_per_collision=%.3f "
-      "skin=%.2f stale_per_collision=%.3f pair_checks_per_collision=%.1f equilibration_wall_s=%.2f version=%s\n",
+      "skin=%.2f stale_per_collision=%.3f pair_checks_per_collision=%.1f equilibration_wall_s=%.2f "
+      "rss_bytes_per_particle=%.1f contact_kernel=%s version=%s\n",
       name, n, phi, static_cast<unsigned long long>(c.collisions), wall, c.collisions / wall,
       per_collision_ns, static_cast<double>(sim.memory_bytes()) / n,
       static_cast<double>(c.list_rebuilds) / c.collisions,
       g_skin, static_cast<double>(c.stale_events) / c.collisions,
-      static_cast<double>(c.pair_checks) / c.collisions, eq_wall, version);
+      static_cast<double>(c.pair_checks) / c.collisions, eq_wall, rss / n, contact_kernels().name, version);
   std::fflush(stdout);
 }
 
