@@ -6,7 +6,8 @@ arguments, and prints every key=value line it got plus, per case and per speed f
 median of the per-repeat ratios candidate/baseline with their range. Ratios from one run are
 the only figures worth reporting on a shared machine.
 
-usage: bench/compare.py BASELINE CANDIDATE [--repeats N] [--] [edbd-bench arguments ...]
+usage: bench/compare.py [--repeats N] BASELINE CANDIDATE [--] [edbd-bench arguments ...]
+(--repeats must come first: everything after the two binaries goes to edbd-bench)
 """
 import argparse
 import statistics
