@@ -71,6 +71,11 @@ set_tests_properties("cluster: status command maps every SLURM job state" PROPER
 # RESOURCE_LOCK slurm: one local SLURM at a time (each test's node has every core).
 find_program(SNAKEMAKE snakemake)
 if(SNAKEMAKE)
+  # Seconds: lint, a failing job's error line (tests/workflow/run_workflow_checks.sh).
+  add_test(NAME "workflow: lint, job errors"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_workflow_checks.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-checks)
+  set_tests_properties("workflow: lint, job errors" PROPERTIES TIMEOUT 300)
   add_test(NAME "workflow: tiny config end to end (figures, key numbers, reruns)"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_tiny_workflow.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)

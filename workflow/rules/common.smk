@@ -148,9 +148,9 @@ def write_run_settings():
     old = open(RUN_SETTINGS).read() if os.path.exists(RUN_SETTINGS) else None
     if old != text:
         os.makedirs(os.path.dirname(RUN_SETTINGS) or ".", exist_ok=True)
-        with open(RUN_SETTINGS + ".tmp", "w") as f:
+        with open(f"{RUN_SETTINGS}.tmp", "w") as f:
             f.write(text)
-        os.replace(RUN_SETTINGS + ".tmp", RUN_SETTINGS)
+        os.replace(f"{RUN_SETTINGS}.tmp", RUN_SETTINGS)
 
 
 write_run_settings()
@@ -211,6 +211,61 @@ def study_metadata(study):
             {k: p[k] for k in ("name", "values", "parameters", "dir", "state")} for p in s["points"].values()
         ],
     }
+
+
+SEGMENTS = config["segments"]
+
+
+def production_duration(wildcards):
+    parameters = point(wildcards)["parameters"]
+    if "produce.duration" not in parameters:
+        raise ValueError(
+            f"config: segments = {SEGMENTS} needs produce.duration in study {wildcards.study} "
+            "(the segment ends are fractions of it)"
+        )
+    return float(parameters["produce.duration"])
+
+
+def start_state(wildcards):
+    return f"{RESULTS}/states/{point(wildcards)['state']}/seed-{wildcards.seed}/equilibrated.h5"
+
+
+def previous_segment(wildcards, k):
+    run = f"{RESULTS}/{wildcards.study}/{wildcards.point}/seed-{wildcards.seed}"
+    return [f"{run}/segment-{k - 1}.done"] if k > 1 else []
+
+
+def figure_studies(fig):
+    return [s for s in fig["studies"] + fig.get("optional", []) if s in STUDIES]
+
+
+def figure_inputs(fig):
+    """The files a figure's script may read, by group (edbd_figures.Inputs refuses any other)."""
+    groups = dict(
+        code=[f"workflow/scripts/{fig['script']}", *SCRIPT_CODE],
+        reference=REFERENCE_FILES,
+        theory=[f"{RESULTS}/theory/{c}.csv" for c in fig.get("theory", [])],
+        analyses=[],
+        point_theory=[],
+        states=[],
+    )
+    for study in figure_studies(fig):
+        for name, p in STUDIES[study]["points"].items():
+            groups["analyses"] += analysis_files(study, name)
+            groups["point_theory"] += [f"{p['dir']}/theory/{c}.csv" for c in fig.get("point_theory", [])]
+            if fig.get("states"):
+                groups["states"] += equilibrated_states(study, name)
+    return groups
+
+
+def figure_outputs(name):
+    return [f"{RESULTS}/figures/{name}.{ext}" for ext in ("png", "pdf", "txt")]
+
+
+def logged(command):
+    """A job's shell command with both streams in its log; a failure also prints the log's last
+    line (the program's one-line error) with the log's name."""
+    return f'{command} > {{log}} 2>&1 || {{{{ status=$?; echo "$(tail -n 1 {{log}}) (log: {{log}})" >&2; exit $status; }}}}'
 
 
 wildcard_constraints:

@@ -83,33 +83,6 @@ ACTIVE_FIGURES = {
 }
 
 
-def figure_studies(fig):
-    return [s for s in fig["studies"] + fig.get("optional", []) if s in STUDIES]
-
-
-def figure_inputs(fig):
-    """The files a figure's script may read, by group (edbd_figures.Inputs refuses any other)."""
-    groups = dict(
-        code=[f"workflow/scripts/{fig['script']}", *SCRIPT_CODE],
-        reference=REFERENCE_FILES,
-        theory=[f"{RESULTS}/theory/{c}.csv" for c in fig.get("theory", [])],
-        analyses=[],
-        point_theory=[],
-        states=[],
-    )
-    for study in figure_studies(fig):
-        for name, p in STUDIES[study]["points"].items():
-            groups["analyses"] += analysis_files(study, name)
-            groups["point_theory"] += [f"{p['dir']}/theory/{c}.csv" for c in fig.get("point_theory", [])]
-            if fig.get("states"):
-                groups["states"] += equilibrated_states(study, name)
-    return groups
-
-
-def figure_outputs(name):
-    return [f"{RESULTS}/figures/{name}.{ext}" for ext in ("png", "pdf", "txt")]
-
-
 FIGURE_INDEX = f"{RESULTS}/figures/index.csv"
 
 
@@ -126,14 +99,8 @@ rule figure_index:
         ],
     log:
         f"{RESULTS}/logs/figures/index.log",
-    run:
-        import csv
-
-        with open(output[0] + ".tmp", "w", newline="") as f:
-            csv.writer(f).writerows([["figure", "made", "missing_studies", "files"], *params.rows])
-        os.replace(output[0] + ".tmp", output[0])
-        with open(log[0], "w") as f:
-            print(f"{output[0]}: {len(ACTIVE_FIGURES)} of {len(FIGURES)} figures made", file=f)
+    script:
+        "../scripts/figure_index.py"
 
 
 for _name, _fig in ACTIVE_FIGURES.items():

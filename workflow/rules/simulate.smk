@@ -1,28 +1,8 @@
 # The simulation chain: init -> equilibrate (shared per state and seed) -> produce (optionally in
 # checkpointed segments) -> analyse (ensemble of one point). Every rule runs one edbd program,
-# which is an input (a rebuilt program reruns what it made); progress lines go to the log.
-
-SEGMENTS = config["segments"]
-
-
-def production_duration(wildcards):
-    parameters = point(wildcards)["parameters"]
-    if "produce.duration" not in parameters:
-        raise ValueError(
-            f"config: segments = {SEGMENTS} needs produce.duration in study {wildcards.study} "
-            "(the segment ends are fractions of it)"
-        )
-    return float(parameters["produce.duration"])
-
-
-def start_state(wildcards):
-    return f"{RESULTS}/states/{point(wildcards)['state']}/seed-{wildcards.seed}/equilibrated.h5"
-
-
-def previous_segment(wildcards, k):
-    run = f"{RESULTS}/{wildcards.study}/{wildcards.point}/seed-{wildcards.seed}"
-    return [f"{run}/segment-{k - 1}.done"] if k > 1 else []
-
+# which is an input (a rebuilt program reruns what it made); its progress lines and errors go to
+# the job's log (`logged`: a failure also prints the program's one-line error), its wall time and
+# memory to the job's benchmark file.
 
 rule init:
     input:
@@ -33,10 +13,12 @@ rule init:
         sets=state_sets,
     log:
         f"{RESULTS}/logs/states/{{state}}/seed-{{seed}}/init.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/states/{{state}}/seed-{{seed}}/init.tsv",
     resources:
         runtime=30,
     shell:
-        "{input.prog} {params.sets} --seed {wildcards.seed} --output {output} > {log}"
+        logged("{input.prog} {params.sets} --seed {wildcards.seed} --output {output}")
 
 
 rule equilibrate:
@@ -49,10 +31,12 @@ rule equilibrate:
         sets=state_sets,
     log:
         f"{RESULTS}/logs/states/{{state}}/seed-{{seed}}/equilibrate.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/states/{{state}}/seed-{{seed}}/equilibrate.tsv",
     resources:
         runtime=120,
     shell:
-        "{input.prog} {params.sets} --seed {wildcards.seed} --input {input.state} --output {output} > {log}"
+        logged("{input.prog} {params.sets} --seed {wildcards.seed} --input {input.state} --output {output}")
 
 
 # Segment k < SEGMENTS of a production run: runs to k/SEGMENTS of the duration, leaves the
@@ -75,11 +59,13 @@ rule produce_segment:
         stop=lambda wc: repr(production_duration(wc) * int(wc.k) / SEGMENTS),
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/seed-{{seed}}/produce-{{k}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{study}}/{{point}}/seed-{{seed}}/produce-{{k}}.tsv",
     resources:
         runtime=240,
     shell:
-        "{input.prog} {params.sets} --seed {wildcards.seed} --input {input.start} "
-        "--output {params.trajectory} {params.resume} --stop-after {params.stop} > {log}"
+        logged("{input.prog} {params.sets} --seed {wildcards.seed} --input {input.start} "
+        "--output {params.trajectory} {params.resume} --stop-after {params.stop}")
 
 
 rule produce:
@@ -94,11 +80,13 @@ rule produce:
         resume="--resume" if SEGMENTS > 1 else "--restart",
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/seed-{{seed}}/produce-{SEGMENTS}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{study}}/{{point}}/seed-{{seed}}/produce-{SEGMENTS}.tsv",
     resources:
         runtime=240,
     shell:
-        "{input.prog} {params.sets} --seed {wildcards.seed} --input {input.start} "
-        "--output {output} {params.resume} > {log}"
+        logged("{input.prog} {params.sets} --seed {wildcards.seed} --input {input.start} "
+        "--output {output} {params.resume}")
 
 
 rule analyse:
@@ -106,17 +94,20 @@ rule analyse:
         prog=program("analyse"),
         trajectories=lambda wc: trajectories(wc.study, wc.point),
     output:
-        multiext(f"{RESULTS}/{{study}}/{{point}}/analysis", ".h5", *[f".{t}.csv" for t in ANALYSIS_TABLES]),
+        h5=f"{RESULTS}/{{study}}/{{point}}/analysis.h5",
+        tables=multiext(f"{RESULTS}/{{study}}/{{point}}/analysis", *[f".{t}.csv" for t in ANALYSIS_TABLES]),
     params:
         sets=stage_sets("analyse"),
         seed=config["seed"],
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/analyse.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{study}}/{{point}}/analyse.tsv",
     resources:
         runtime=30,
     shell:
-        "{input.prog} {params.sets} --seed {params.seed} --input {input.trajectories} "
-        "--output {output[0]} > {log}"
+        logged("{input.prog} {params.sets} --seed {params.seed} --input {input.trajectories} "
+        "--output {output.h5}")
 
 
 # Theory curves from the C++ theory library: per point (at its parameters) and global.
@@ -129,10 +120,12 @@ rule theory_point:
         sets=stage_sets("theory"),
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{study}}/{{point}}/theory-{{curve}}.tsv",
     resources:
         runtime=5,
     shell:
-        "{input.prog} --curve {wildcards.curve} {params.sets} --output {output} > {log}"
+        logged("{input.prog} --curve {wildcards.curve} {params.sets} --output {output}")
 
 
 rule theory_global:
@@ -142,10 +135,12 @@ rule theory_global:
         f"{RESULTS}/theory/{{curve}}.csv",
     log:
         f"{RESULTS}/logs/theory/{{curve}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/theory/{{curve}}.tsv",
     resources:
         runtime=5,
     shell:
-        "{input.prog} --curve {wildcards.curve} --output {output} > {log}"
+        logged("{input.prog} --curve {wildcards.curve} --output {output}")
 
 
 rule summarise:
@@ -158,6 +153,8 @@ rule summarise:
         study=lambda wc: study_metadata(wc.study),
     log:
         f"{RESULTS}/logs/{{study}}/summarise.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{study}}/summarise.tsv",
     shadow:
         "minimal"
     script:
