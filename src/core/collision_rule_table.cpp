@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "base/number_text.hpp"
+
 namespace edbd {
 
 namespace {
@@ -13,6 +15,20 @@ std::string finite_friction(const P& p, const char* rule) {
   if (std::isfinite(p.friction)) return "";
   return std::string("friction: mu = .inf is not allowed with dynamics.rule = ") + rule +
          " (mu must be finite; use constant-beta for mu = inf)";
+}
+
+// thesis-coulomb: its eps_t = -1 - (7/5) mu (1 + e_n) cot(gamma) with gamma <= gamma_0 exceeds +1
+// (an energy gain) in grazing collisions once mu > 1/((7/5) |cot gamma_0|) (0.519 at 0.8 pi;
+// collision_rules.hpp ThesisCoulombRule): refused like the other rules' impossible values.
+std::string thesis_energy_gain(const P& p) {
+  const std::string finite = finite_friction(p, "thesis-coulomb");
+  if (!finite.empty()) return finite;
+  const double limit = 1.0 / (1.4 * std::abs(std::cos(p.thesis_cutoff_angle) / std::sin(p.thesis_cutoff_angle)));
+  if (!(p.friction > limit)) return "";
+  return "friction: mu = " + format_real(p.friction) + " is above 1/((7/5) |cot gamma_0|) = " + format_real(limit) +
+         " for gamma_0 = " + format_real(p.thesis_cutoff_angle) +
+         ": the thesis-coulomb rule would gain energy in grazing collisions (eps_t > 1); use a smaller mu "
+         "or dynamics.rule = coulomb";
 }
 
 }  // namespace
@@ -75,7 +91,7 @@ const std::vector<RuleDescription>& collision_rule_table() {
        },
        "mu, gamma_0; REPRODUCTION ONLY: the thesis's wrong rule, e_n = 1",
        {{"normal_restitution", "e_n is fixed at 1"}},
-       [](const P& p) { return finite_friction(p, "thesis-coulomb"); }},
+       thesis_energy_gain},
       {"energy-conserving", {"impulse_angle"},
        [](const P& p) -> CollisionRule { return EnergyConservingRule{p.impulse_angle}; }, "g'"},
   };

@@ -36,7 +36,9 @@ std::vector<ContactPair> sample_pairs(int n) {
 }
 
 // Two admissible values of every parameter (finite mu, angles admissible for solid spheres).
-CollisionRuleParameters values_a() { return {0.9, 0.4, 0.5, -0.3, 0.2, 0.85 * pi}; }
+// (values_a: mu = 0.4 at gamma_0 = 0.85 pi would gain energy under thesis-coulomb, whose limit
+// there is 1/((7/5) |cot gamma_0|) = 0.36; its gamma_0 is 0.75 pi, limit 0.714.)
+CollisionRuleParameters values_a() { return {0.9, 0.4, 0.5, -0.3, 0.2, 0.75 * pi}; }
 CollisionRuleParameters values_b() { return {0.7, 0.3, 0.2, -0.6, 0.3, 0.95 * pi}; }
 
 bool same_impulses(const CollisionRule& a, const CollisionRule& b, const std::vector<ContactPair>& pairs) {
@@ -122,5 +124,25 @@ TEST_CASE("collision rule table: descriptions agree with the rules") {
         "friction: mu = .inf is not allowed with dynamics.rule = coulomb (mu must be finite; use "
         "constant-beta for mu = inf)");
   CHECK_FALSE(find_collision_rule("thesis-coulomb")->check(infinite_mu).empty());
+  // thesis-coulomb gains energy once mu > 1/((7/5) |cot gamma_0|) (0.519 at 0.8 pi; the gain is
+  // shown in test_collision_rules.cpp): refused above, accepted up to it (the thesis's mu <= 0.5).
+  CollisionRuleParameters thesis = p;
+  const auto& check_thesis = find_collision_rule("thesis-coulomb")->check;
+  for (const double gamma0 : {0.8 * pi, 0.6 * pi, pi}) {
+    INFO("gamma_0 = " << gamma0);
+    thesis.thesis_cutoff_angle = gamma0;
+    const double limit = 1.0 / (1.4 * std::abs(1.0 / std::tan(gamma0)));
+    thesis.friction = limit * (1.0 - 1e-12);
+    CHECK(check_thesis(thesis).empty());
+    thesis.friction = limit * (1.0 + 1e-9) + 1e-12;
+    CHECK_THAT(check_thesis(thesis), Catch::StartsWith("friction: mu = ") &&
+                                         Catch::Contains("is above 1/((7/5) |cot gamma_0|) = ") &&
+                                         Catch::Contains("would gain energy in grazing collisions"));
+  }
+  thesis.thesis_cutoff_angle = 0.8 * pi;
+  thesis.friction = 0.5;
+  CHECK(check_thesis(thesis).empty());
+  thesis.friction = 0.52;
+  CHECK_THAT(check_thesis(thesis), Catch::StartsWith("friction: mu = 0.52 is above 1/((7/5) |cot gamma_0|) = 0.51895"));
   CHECK(find_collision_rule("walton")->check == nullptr);
 }
