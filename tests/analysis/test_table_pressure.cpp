@@ -70,3 +70,30 @@ TEST_CASE("analysis: compressibility factor from a cumulative virial", "[analysi
   CHECK(errors == Approx(0.9727 * expected_se).epsilon(0.048));
   CHECK(inside > 0.85 * trials);                       // t distribution, 9 dof: P(|t| < 2) = 0.92
 }
+
+TEST_CASE("analysis: collision rate per particle from a cumulative collision count", "[analysis]") {
+  // C(t) = Gamma N t / 2 (two particles per collision) gives Gamma exactly, with zero spread.
+  const double n = 1372, rate = 3.25;
+  std::vector<double> t, c;
+  for (int f = 0; f <= 100; ++f) {
+    t.push_back(2.0 + 0.5 * f);
+    c.push_back(1e6 + std::floor(0.5 * rate * n * (t.back() - 2.0)));
+  }
+  const BlockEstimate exact = collision_rate(t, c, n);
+  CHECK(exact.mean == Approx(rate).epsilon(1e-5));  // up to the integer counts
+  CHECK(exact.error < 1e-4);  // the integer counts' rounding, 1 / (N dt / 2) per block
+  CHECK(exact.blocks == 10);
+  // Poisson counts per block: the block SE follows sqrt(rate N dt / 2) / (N dt / 2) / sqrt(B).
+  std::mt19937_64 rng(9);
+  double errors = 0.0;
+  const int trials = 400;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> cn{0.0};
+    for (int f = 1; f <= 100; ++f) cn.push_back(cn.back() + std::poisson_distribution<int>(0.5 * rate * n * 0.5)(rng));
+    errors += collision_rate(t, cn, n).error / trials;
+  }
+  const double block_counts = 0.5 * rate * n * 5.0;  // per block of 10 frames
+  const double expected_se = std::sqrt(block_counts) / (0.5 * n * 5.0) / std::sqrt(10.0);
+  CHECK(errors == Approx(0.9727 * expected_se).epsilon(0.048));  // c4(10), 4 SE of the mean of 400
+  CHECK_THROWS(collision_rate({0.0}, {0.0}, n));
+}
