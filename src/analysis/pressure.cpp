@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/mechanics.hpp"
+
 namespace edbd::analysis {
 
 namespace {
@@ -49,7 +51,7 @@ BlockEstimate compressibility_factor(const std::vector<double>& times, const std
     const std::size_t a = ends[b - 1], e = ends[b];
     double kT_mean = 0.0;
     for (std::size_t f = a; f <= e; ++f) kT_mean += kT[f] / static_cast<double>(e - a + 1);
-    z.push_back(1.0 + (virial[e] - virial[a]) / (3.0 * n_particles * kT_mean * (times[e] - times[a])));
+    z.push_back(virial_compressibility_factor(virial[e] - virial[a], n_particles, kT_mean, times[e] - times[a]));
   }
   return block_mean(z);
 }

@@ -232,6 +232,9 @@ SimulationOptions equilibration_options(const Config& config);
 // Options of the compression start (init.method compress).
 CompressionOptions compression_options(const Config& config);
 
+// The moment of inertia I = k m a^2 of the configured spheres (core/mechanics.hpp).
+double moment_of_inertia(const Config& config);
+
 // N identical particles with the configured radius, mass and inertia factor (at the origin).
 ParticleState make_particles(const Config& config);
 

@@ -1,6 +1,7 @@
 // Builders of the engine's option types from a validated config.
 #include "cli/config.hpp"
 #include "core/collision_rule_table.hpp"
+#include "core/mechanics.hpp"
 
 namespace edbd::cli {
 
@@ -8,7 +9,7 @@ CollisionRule collision_rule(const Config& config) {
   validate(config);
   const CollisionRule rule = find_collision_rule(config.dynamics.rule)->build(config.dynamics);
   const SystemConfig& s = config.system;
-  const double inertia = s.inertia_factor * s.mass * s.radius * s.radius;
+  const double inertia = moment_of_inertia(config);
   ContactPair pair{Vec3(1, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), s.mass,
                    s.mass,        s.radius,     s.radius,     inertia,      inertia};
   try {
@@ -55,6 +56,10 @@ CompressionOptions compression_options(const Config& config) {
   o.gap_fraction = config.init.compress_gap_fraction;
   o.max_steps = config.init.compress_max_steps;
   return o;
+}
+
+double moment_of_inertia(const Config& config) {
+  return edbd::moment_of_inertia(config.system.inertia_factor, config.system.mass, config.system.radius);
 }
 
 ParticleState make_particles(const Config& config) {

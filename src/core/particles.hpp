@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/mechanics.hpp"
 #include "core/vec.hpp"
 
 namespace edbd {
@@ -34,7 +35,7 @@ struct ParticleState {
     s.image.assign(n, {0, 0, 0});
     s.radius.assign(n, radius);
     s.mass.assign(n, mass);
-    s.inertia.assign(n, inertia_factor * mass * radius * radius);
+    s.inertia.assign(n, moment_of_inertia(inertia_factor, mass, radius));
     s.spin.assign(n, Vec3::Zero());
     s.orientation.assign(n, Quat::Identity());
     return s;

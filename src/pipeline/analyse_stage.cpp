@@ -8,6 +8,7 @@
 #include "analysis/structure.hpp"
 #include "analysis/table.hpp"
 #include "base/number_text.hpp"
+#include "core/mechanics.hpp"
 #include "io/atomic_file.hpp"
 #include "io/h5md.hpp"
 #include "io/tables.hpp"
@@ -19,10 +20,6 @@ namespace edbd::pipeline {
 namespace {
 
 using analysis::Table;
-
-double moment_of_inertia(const cli::Config& c) {
-  return c.system.inertia_factor * c.system.mass * c.system.radius * c.system.radius;  // I = k m a^2
-}
 
 analysis::Estimate measured(double value, double error, double t_min, double t_max, int points,
                             std::string rule) {
@@ -52,7 +49,7 @@ std::map<std::string, analysis::Estimate> dynamics_estimates(const std::vector<S
   const bool brownian = config.dynamics.mode == cli::DynamicsMode::brownian;
   if (brownian && std::isfinite(config.dynamics.dt_r)) {
     // The EDBD rotor's P2 decays at 6 D_r (1 + x_r / 12), x_r = kT dt_r^2 / I (physics.md sec. 7).
-    const double kT = config.system.kT, dt_r = config.dynamics.dt_r, inertia = moment_of_inertia(config);
+    const double kT = config.system.kT, dt_r = config.dynamics.dt_r, inertia = cli::moment_of_inertia(config);
     const double factor = theory::brownian_rotor_long_time_rate(2, kT, inertia, dt_r) /
                           (6.0 * theory::edbd_rotational_diffusion(kT, inertia, dt_r));
     dr.value /= factor, dr.error /= factor;
@@ -115,7 +112,7 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
   out.tables.push_back(energies);
   std::vector<double> kT(frames, config.system.kT);
   if (!brownian)
-    for (std::size_t f = 0; f < frames; ++f) kT[f] = 2.0 * e_tr[f] / 3.0;
+    for (std::size_t f = 0; f < frames; ++f) kT[f] = kinetic_temperature(e_tr[f]);
   const auto z = analysis::compressibility_factor(times, reader.observable("collision_virial"), kT,
                                                   static_cast<double>(n));
   out.estimates["compressibility_factor"] =
@@ -227,7 +224,7 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
     scalars["D_t_long_over_D0"] = {scalars["D_t_long"].value / d0, scalars["D_t_long"].error / d0};
     scalars["D_t_short_over_D0"] = {scalars["D_t_short"].value / d0, scalars["D_t_short"].error / d0};
     if (std::isfinite(config.dynamics.dt_r)) {
-      const double dr0 = theory::edbd_rotational_diffusion(config.system.kT, moment_of_inertia(config), config.dynamics.dt_r);
+      const double dr0 = theory::edbd_rotational_diffusion(config.system.kT, cli::moment_of_inertia(config), config.dynamics.dt_r);
       scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0};
     }
   }

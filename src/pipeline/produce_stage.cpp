@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/mechanics.hpp"
 #include "io/atomic_file.hpp"
 #include "io/h5md.hpp"
 #include "pipeline/dynamics_engines.hpp"
@@ -115,7 +116,7 @@ int run_production(const cli::Invocation& invocation, Engine& sim, const Product
     // Virial pressure (physics.md secs. 6, 8): Z = 1 + W / (3 N kT t), W the time integral of the
     // collision or force virial since the start of production; kT of the bath or, in Newtonian
     // mode, the kinetic temperature.
-    const double kT = std::isfinite(kT_bath) ? kT_bath : 2.0 * e_tr / 3.0;
+    const double kT = std::isfinite(kT_bath) ? kT_bath : kinetic_temperature(e_tr);
     const double virial = virial_integral(sim) - virial_start;
     io::H5mdFrame f;
     f.step = static_cast<int64_t>(frame);
@@ -127,7 +128,7 @@ int run_production(const cli::Invocation& invocation, Engine& sim, const Product
     f.orientation = data.orientation;
     f.translational_kinetic_energy = e_tr;
     f.rotational_kinetic_energy = rotational_energy_per_particle(sim);
-    f.compressibility_factor = elapsed > 0.0 ? 1.0 + virial / (3.0 * n * kT * elapsed) : std::nan("");
+    f.compressibility_factor = elapsed > 0.0 ? virial_compressibility_factor(virial, n, kT, elapsed) : std::nan("");
     // (for Brownian dynamics "collision_virial" is the force virial's integral, "collisions" the
     // particle steps: the names edbd-analyse reads)
     f.extra_observables = {{"collision_virial", virial}, {"collisions", static_cast<double>(events(sim))}};

@@ -46,9 +46,6 @@ void sort_unique(std::vector<double>& v) {
 }
 
 double sigma_of(const cli::Config& c) { return 2.0 * c.system.radius; }
-double inertia_of(const cli::Config& c) {
-  return c.system.inertia_factor * c.system.mass * c.system.radius * c.system.radius;  // I = k m a^2
-}
 
 }  // namespace
 
@@ -145,7 +142,7 @@ std::vector<double> cooling_times(const cli::Config& config) {
 }
 
 Table free_particle_curve(const cli::Config& config) {
-  const double kT = config.system.kT, m = config.system.mass, I = inertia_of(config);
+  const double kT = config.system.kT, m = config.system.mass, I = cli::moment_of_inertia(config);
   const double k = config.analyse.fs_k_sigma / sigma_of(config);
   const bool brownian = config.dynamics.mode == cli::DynamicsMode::brownian;
   const double dt = config.dynamics.dt_t, dt_r = config.dynamics.dt_r;
@@ -188,7 +185,7 @@ Table cooling_curve(const cli::Config& config, std::ostream& log) {
   const CollisionRule rule = cli::collision_rule(config);
   const double phi = config.system.packing_fraction, kT = config.system.kT;
   analysis::CoolingGas gas;
-  gas.species = {config.system.mass, config.system.radius, inertia_of(config)};
+  gas.species = {config.system.mass, config.system.radius, cli::moment_of_inertia(config)};
   gas.number_density = theory::number_density(phi, config.system.radius);
   gas.contact_value = theory::cs_contact_value(phi);
   const auto samples =
@@ -201,8 +198,8 @@ Table cooling_curve(const cli::Config& config, std::ostream& log) {
     t.push_back(s.t);
     T_tr.push_back(s.T_tr);
     T_rot.push_back(s.T_rot);
-    E_tr.push_back(1.5 * s.T_tr);
-    E_rot.push_back(1.5 * s.T_rot);
+    E_tr.push_back(theory::equipartition_energy(s.T_tr));
+    E_rot.push_back(theory::equipartition_energy(s.T_rot));
   }
   Table out{"cooling", {}, {}};
   out.add_column("time", t);

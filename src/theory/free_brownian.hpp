@@ -131,6 +131,10 @@ inline double brownian_rotor_long_time_rate(int l, double kT, double inertia, do
   return l * (l + 1) * edbd_rotational_diffusion(kT, inertia, dt_r) * (1.0 + x / 12.0);
 }
 
+// Equipartition: mean kinetic energy per particle of three quadratic degrees of freedom,
+// <E_tr> = <E_rot> = 3 kT/2 (physics.md s6).
+inline double equipartition_energy(double kT) { return 1.5 * kT; }
+
 // Free Newtonian sphere (no redraws): <P_l(t)> = f_l(t), plateaus 1/3 (l = 1) and 1/5 (l = 2) (physics.md s7).
 inline double newtonian_rotor_orientational_correlation(int l, double t, double kT, double inertia) {
   return free_rotor_factor(l, t, kT, inertia);

@@ -52,6 +52,25 @@ inline double cs_compressibility_factor(double phi) {
   return (1.0 + phi + phi * phi - phi * phi * phi) / (om * om * om);
 }
 
+// Boublik-Mansoori-Carnahan-Starling-Leland equation of state of a hard-sphere mixture
+// (T. Boublik, J. Chem. Phys. 53, 471 (1970); G. A. Mansoori, N. F. Carnahan, K. E. Starling,
+// T. W. Leland, J. Chem. Phys. 54, 1523 (1971)), from the diameter of every sphere and the number
+// density n = N/V:
+//   Z = 1/(1 - x3) + 3 x1 x2/(x0 (1 - x3)^2) + (3 - x3) x2^3/(x0 (1 - x3)^3),
+//   x_k = (pi/6) n <sigma^k>  (the mean over the spheres; x3 = phi).
+// For one species it is Carnahan-Starling; accuracy like CS.
+inline double bmcsl_compressibility_factor(const std::vector<double>& diameters, double number_density) {
+  if (diameters.empty()) throw std::invalid_argument("theory: BMCSL needs at least one diameter");
+  double x[4] = {0, 0, 0, 0};
+  const double weight = kPi / 6.0 * number_density / static_cast<double>(diameters.size());
+  for (double d : diameters)
+    for (int k = 0; k < 4; ++k) x[k] += weight * std::pow(d, k);
+  detail::require_phi(x[3]);
+  const double om = 1.0 - x[3];
+  return 1.0 / om + 3.0 * x[1] * x[2] / (x[0] * om * om) +
+         (3.0 - x[3]) * x[2] * x[2] * x[2] / (x[0] * om * om * om);
+}
+
 // Carnahan-Starling contact value g(sigma+) = (1 - phi/2)/(1 - phi)^3 (physics.md s7, reference s3).
 inline double cs_contact_value(double phi) {
   detail::require_phi(phi);

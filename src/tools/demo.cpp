@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "core/initial_state.hpp"
+#include "core/mechanics.hpp"
 #include "core/simulation.hpp"
 #include "core/version.hpp"
 #include "theory/hard_sphere_theory.hpp"
@@ -26,8 +27,9 @@ int main() try {
   sim.run_until(t0 + 100.0);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const auto& c = sim.counters();
-  const double kT_run = 2.0 * sim.translational_kinetic_energy() / (3.0 * sim.size());
-  const double z = 1.0 + c.virial / (3.0 * sim.size() * kT_run * (sim.time() - t0));
+  const double n = static_cast<double>(sim.size());
+  const double kT_run = kinetic_temperature(sim.translational_kinetic_energy() / n);
+  const double z = virial_compressibility_factor(c.virial, n, kT_run, sim.time() - t0);
   std::printf("ran t = %.1f: %llu collisions in %.2f s (%.3g collisions/s)\n", sim.time() - t0,
               static_cast<unsigned long long>(c.collisions), wall, c.collisions / wall);
   std::printf("pressure Z = %.4f (Carnahan-Starling %.4f), relative energy drift %.2e\n", z,

@@ -36,22 +36,6 @@ ParticleState monodisperse(std::size_t n) { return ParticleState::uniform(n, rad
 
 // ---------------------------------------------------------------- pressure
 
-// Boublik-Mansoori-Carnahan-Starling-Leland equation of state of a hard-sphere mixture:
-// T. Boublik, J. Chem. Phys. 53, 471 (1970); G. A. Mansoori, N. F. Carnahan, K. E. Starling,
-// T. W. Leland, J. Chem. Phys. 54, 1523 (1971):
-//   Z = 1/(1 - x3) + 3 x1 x2 / (x0 (1 - x3)^2) + (3 - x3) x2^3 / (x0 (1 - x3)^3),
-//   x_k = (pi/6) n sum_i X_i sigma_i^k  (X_i number fractions, sigma_i diameters, x3 = phi).
-// For one species it reduces to Carnahan-Starling (checked below). Not in src/theory (yet).
-double bmcsl_compressibility_factor(const std::vector<double>& diameters, double number_density) {
-  double x[4] = {0, 0, 0, 0};
-  const double weight = theory::kPi / 6.0 * number_density / static_cast<double>(diameters.size());
-  for (double d : diameters)
-    for (int k = 0; k < 4; ++k) x[k] += weight * std::pow(d, k);
-  const double om = 1.0 - x[3];
-  return 1.0 / om + 3.0 * x[1] * x[2] / (x[0] * om * om) +
-         (3.0 - x[3]) * x[2] * x[2] * x[2] / (x[0] * om * om * om);
-}
-
 struct PressureRun {
   double z, se, se_fine, se_coarse;  // se = max of the two block-length estimates
   double z_first, se_first, z_second, se_second;
@@ -133,15 +117,6 @@ void check_pressure(const PressureRun& r, double z_theory, const char* theory_na
 
 }  // namespace
 
-TEST_CASE("engine: BMCSL reduces to Carnahan-Starling for one species", "[engine]") {
-  for (double phi : {0.1, 0.3, 0.45}) {
-    const double sigma = 1.4;
-    const double n = theory::number_density_from_diameter(phi, sigma);
-    CHECK(bmcsl_compressibility_factor({sigma, sigma}, n) ==
-          Approx(theory::cs_compressibility_factor(phi)).epsilon(1e-13));
-  }
-}
-
 TEST_CASE("engine: pressure matches Carnahan-Starling at phi = 0.1", "[engine][slow]") {
   // N = 1372 = 4 7^3; 200 collisions per particle of equilibration, 40 blocks of 25 (the
   // collision virial converges fastest at low density; SE ~0.05 %).
@@ -169,7 +144,7 @@ TEST_CASE("engine: binary-mixture pressure matches BMCSL at phi = 0.3", "[engine
   // Longer blocks than the one-component phi = 0.3 run: BMCSL, like CS, sits ~0.3 % below
   // the exact Z here, so the SE is pushed to ~0.06 % to keep the 0.5 % test decisive.
   const PressureRun r = measure_pressure(std::move(s), phi, 5005, 200, 40, 120);
-  check_pressure(r, bmcsl_compressibility_factor(diameters, n), "Z_BMCSL", phi);
+  check_pressure(r, theory::bmcsl_compressibility_factor(diameters, n), "Z_BMCSL", phi);
 }
 
 // ---------------------------------------------------------------- Enskog

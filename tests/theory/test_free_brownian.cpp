@@ -186,3 +186,7 @@ TEST_CASE("theory: Brownian rotor long-time rate", "[theory][brownian][rotation]
     }
   }
 }
+
+TEST_CASE("theory: equipartition", "[theory][brownian]") {
+  CHECK(equipartition_energy(kT) == 1.5 * kT);  // physics.md s6: 3 kT/2 per particle
+}

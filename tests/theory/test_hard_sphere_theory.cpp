@@ -230,3 +230,31 @@ TEST_CASE("theory: dilute Brownian limit and van Blaaderen formulas", "[theory][
   CHECK((van_blaaderen_short_time_ratio(h) - van_blaaderen_short_time_ratio(-h)) / (2 * h) == Approx(-2.5).epsilon(1e-8));
   CHECK((van_blaaderen_long_time_ratio(h) - van_blaaderen_long_time_ratio(-h)) / (2 * h) == Approx(-4.5).epsilon(1e-8));
 }
+
+TEST_CASE("theory: BMCSL mixture equation of state", "[theory][hs]") {
+  // One species: Carnahan-Starling.
+  for (double phi : {0.1, 0.3, 0.45}) {
+    const double sigma = 1.4;
+    const double n = number_density_from_diameter(phi, sigma);
+    CHECK(bmcsl_compressibility_factor({sigma, sigma}, n) == Approx(cs_compressibility_factor(phi)).epsilon(1e-13));
+  }
+  // A binary mixture: the virial route Z = 1 + (2 pi/3) n sum_ij X_i X_j sigma_ij^3 g_ij with
+  // Boublik's contact values g_ij = 1/(1 - x3) + 3 x2 z/(1 - x3)^2 + 2 x2^2 z^2/(1 - x3)^3,
+  // z = d_i d_j/(d_i + d_j), sigma_ij = (d_i + d_j)/2, gives the same Z.
+  const std::vector<double> d{1.0, 1.4, 1.4};  // number fractions 1/3, 2/3
+  const double n = 0.31;
+  double x[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 4; ++k)
+    for (double di : d) x[k] += kPi / 6.0 * n * std::pow(di, k) / 3.0;
+  const double om = 1.0 - x[3];
+  double sum = 0.0;
+  for (double di : d)
+    for (double dj : d) {
+      const double z = di * dj / (di + dj);
+      const double g = 1.0 / om + 3.0 * x[2] * z / (om * om) + 2.0 * x[2] * x[2] * z * z / (om * om * om);
+      sum += std::pow(0.5 * (di + dj), 3) * g / 9.0;
+    }
+  CHECK(bmcsl_compressibility_factor(d, n) == Approx(1.0 + 2.0 * kPi / 3.0 * n * sum).epsilon(1e-13));
+  CHECK_THROWS(bmcsl_compressibility_factor({}, n));
+}
+
