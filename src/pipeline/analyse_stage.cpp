@@ -219,12 +219,18 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
     scalars[name] = {combined.mean, combined.error};
   }
   if (config.dynamics.mode == cli::DynamicsMode::brownian) {
-    // Normalised by the free EDBD values D_0 = kT dt_t / (2 m), D_r0 = kT dt_r / (2 I).
+    // The free EDBD particle (physics.md sec. 4), exact (error 0): D0 = kT dt_t / (2 m), the time
+    // scale tau_t = a^2 / D0 and, with a rotational bath, Dr0 = kT dt_r / (2 I), tau_r = 1 / Dr0;
+    // the measured D also normalised by them.
     const double d0 = theory::edbd_translational_diffusion(config.system.kT, config.system.mass, config.dynamics.dt_t);
+    scalars["D0"] = {d0, 0.0};
+    scalars["tau_t"] = {theory::translational_time_scale(config.system.radius, d0), 0.0};
     scalars["D_t_long_over_D0"] = {scalars["D_t_long"].value / d0, scalars["D_t_long"].error / d0};
     scalars["D_t_short_over_D0"] = {scalars["D_t_short"].value / d0, scalars["D_t_short"].error / d0};
     if (std::isfinite(config.dynamics.dt_r)) {
       const double dr0 = theory::edbd_rotational_diffusion(config.system.kT, cli::moment_of_inertia(config), config.dynamics.dt_r);
+      scalars["Dr0"] = {dr0, 0.0};
+      scalars["tau_r"] = {theory::rotational_time_scale(dr0), 0.0};
       scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0};
     }
   }

@@ -51,7 +51,8 @@ double sigma_of(const cli::Config& c) { return 2.0 * c.system.radius; }
 
 const std::vector<std::string>& theory_curve_names() {
   static const std::vector<std::string> names{"equation-of-state", "rdf",           "structure-factor",
-                                              "diffusion",         "free-particle", "cooling"};
+                                              "diffusion",         "free-particle", "cooling",
+                                              "state-point"};
   return names;
 }
 
@@ -84,7 +85,14 @@ std::string theory_curves_help() {
          "                     per particle; T = system.kT at t = 0; 400 times in [0, produce.duration]\n"
          "                     (linear and log-spaced). Per-collision energy changes by Monte Carlo of the\n"
          "                     rule (seed from run.seed). The TC model is not homogeneous: dynamics.tc_time\n"
-         "                     is ignored (a note says so).";
+         "                     is ignored (a note says so).\n"
+         "  state-point        packing_fraction,Z_carnahan_starling,Z_carnahan_starling_relative_accuracy,\n"
+         "                     contact_value_carnahan_starling,D_t_long_over_D0_dilute_limit,\n"
+         "                     energy_equipartition,q6_perfect_fcc: one row of reference numbers at\n"
+         "                     system.packing_fraction and system.kT: CS Z and its accuracy (relative,\n"
+         "                     0.3 %), the dilute Brownian limit D_L/D_0 = 1 - 2 phi, the equipartition\n"
+         "                     energy 3 kT/2 per particle (translational = rotational) and the Q6 of the\n"
+         "                     perfect fcc crystal, 13/(16 sqrt 2).";
 }
 
 Table equation_of_state_curve() {
@@ -210,6 +218,19 @@ Table cooling_curve(const cli::Config& config, std::ostream& log) {
   return out;
 }
 
+Table state_point_curve(const cli::Config& config) {
+  const double phi = config.system.packing_fraction;
+  Table t{"state-point", {}, {}};
+  t.add_column("packing_fraction", {phi});
+  t.add_column("Z_carnahan_starling", {theory::cs_compressibility_factor(phi)});
+  t.add_column("Z_carnahan_starling_relative_accuracy", {theory::cs_relative_accuracy});
+  t.add_column("contact_value_carnahan_starling", {theory::cs_contact_value(phi)});
+  t.add_column("D_t_long_over_D0_dilute_limit", {theory::dilute_brownian_long_time_ratio(phi)});
+  t.add_column("energy_equipartition", {theory::equipartition_energy(config.system.kT)});
+  t.add_column("q6_perfect_fcc", {theory::fcc_q6()});
+  return t;
+}
+
 Table theory_curve(const std::string& curve, const cli::Config& config, std::ostream& log) {
   if (curve == "equation-of-state") return equation_of_state_curve();
   if (curve == "rdf") return rdf_curve(config);
@@ -217,6 +238,7 @@ Table theory_curve(const std::string& curve, const cli::Config& config, std::ost
   if (curve == "diffusion") return diffusion_curve();
   if (curve == "free-particle") return free_particle_curve(config);
   if (curve == "cooling") return cooling_curve(config, log);
+  if (curve == "state-point") return state_point_curve(config);
   std::string names;
   for (const auto& n : theory_curve_names()) names += (names.empty() ? "" : ", ") + n;
   throw cli::UsageError("--curve '" + curve + "' is not one of " + names);

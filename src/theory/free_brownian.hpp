@@ -131,6 +131,18 @@ inline double brownian_rotor_long_time_rate(int l, double kT, double inertia, do
   return l * (l + 1) * edbd_rotational_diffusion(kT, inertia, dt_r) * (1.0 + x / 12.0);
 }
 
+// Time scales of the free EDBD particle (physics.md s4): tau_t = a^2/D_t, the time to diffuse a
+// radius, and tau_r = 1/D_r (standard system: 200 and 266.67).
+inline double translational_time_scale(double radius, double D_t) {
+  detail_fb::require_positive(radius, "theory: radius must be > 0");
+  detail_fb::require_positive(D_t, "theory: D_t must be > 0");
+  return radius * radius / D_t;
+}
+inline double rotational_time_scale(double D_r) {
+  detail_fb::require_positive(D_r, "theory: D_r must be > 0");
+  return 1.0 / D_r;
+}
+
 // Equipartition: mean kinetic energy per particle of three quadratic degrees of freedom,
 // <E_tr> = <E_rot> = 3 kT/2 (physics.md s6).
 inline double equipartition_energy(double kT) { return 1.5 * kT; }

@@ -52,6 +52,11 @@ inline double cs_compressibility_factor(double phi) {
   return (1.0 + phi + phi * phi - phi * phi * phi) / (om * om * om);
 }
 
+// Relative accuracy of Carnahan-Starling against precise simulations below freezing, "within
+// about 0.1-0.3 %" (physics.md s7): the allowance a comparison of a measured Z with CS adds to
+// its statistical tolerance (CS is 0.26 % low at phi = 0.3 by the exact virial coefficients).
+inline constexpr double cs_relative_accuracy = 0.003;
+
 // Boublik-Mansoori-Carnahan-Starling-Leland equation of state of a hard-sphere mixture
 // (T. Boublik, J. Chem. Phys. 53, 471 (1970); G. A. Mansoori, N. F. Carnahan, K. E. Starling,
 // T. W. Leland, J. Chem. Phys. 54, 1523 (1971)), from the diameter of every sphere and the number
@@ -115,6 +120,13 @@ inline double py_structure_factor_zero(double phi) {
   const double d = 1.0 + 2.0 * phi;
   return om * om * om * om / (d * d);
 }
+
+// Global Steinhardt bond order Q6 of the perfect fcc crystal (12 nearest neighbours; Steinhardt,
+// Nelson, Ronchetti, Phys. Rev. B 28, 784 (1983)). By the addition theorem
+// Q6^2 = (1/144) sum_{b,b'} P_6(cos theta_bb'); every fcc bond sees the 12 bonds at cosines
+// 1, 1/2 (4), 0 (2), -1/2 (4), -1, so Q6^2 = (2 + 8 P_6(1/2) + 2 P_6(0))/12 = 169/512 and
+// Q6 = 13/(16 sqrt 2) = 0.574524.
+inline double fcc_q6() { return 13.0 / (16.0 * std::sqrt(2.0)); }
 
 // ---------------------------------------------------------------------------------------------
 // Enskog kinetic theory (physics.md s7)

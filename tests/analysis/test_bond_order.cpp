@@ -6,18 +6,19 @@
 #include "analysis/bond_order.hpp"
 #include "analysis/displacements.hpp"
 #include "support/systems.hpp"
+#include "theory/hard_sphere_theory.hpp"
 
 using namespace edbd;
 
 TEST_CASE("analysis: Q6 of perfect FCC and simple cubic lattices", "[analysis]") {
-  // Exact Q6 of the 12-neighbour FCC shell: 0.574524 (Steinhardt et al. 1983, table I);
+  // Exact Q6 of the 12-neighbour FCC shell: 13/(16 sqrt 2) = 0.574524 (theory::fcc_q6);
   // 6-neighbour simple cubic: 0.353553 (= sqrt(1/8)).
   const double lattice = 1.7;
   const auto r = test_support::fcc_sites(5, lattice);
   const double nn = lattice / std::sqrt(2.0);
   const auto q = analysis::bond_order_q6(r, Box(5 * lattice), 1.2 * nn);
-  CHECK(q.global_q6 == Approx(0.574524).epsilon(1e-5));
-  CHECK(q.mean_local_q6 == Approx(0.574524).epsilon(1e-5));
+  CHECK(q.global_q6 == Approx(theory::fcc_q6()).epsilon(1e-12));
+  CHECK(q.mean_local_q6 == Approx(theory::fcc_q6()).epsilon(1e-12));
   CHECK(q.solid_fraction == 1.0);
   std::vector<Vec3> sc;
   for (int z = 0; z < 6; ++z)
@@ -34,7 +35,7 @@ TEST_CASE("analysis: Q6 in a box too small for a cell list of the cutoff (all pa
   const double cutoff = 1.2 * lattice / std::sqrt(2.0);
   REQUIRE(3 * lattice < 4.0 * cutoff);
   const auto q = analysis::bond_order_q6(r, Box(3 * lattice), cutoff);
-  CHECK(q.global_q6 == Approx(0.574524).epsilon(1e-5));
+  CHECK(q.global_q6 == Approx(theory::fcc_q6()).epsilon(1e-12));
   CHECK(q.solid_fraction == 1.0);
   CHECK_THROWS(analysis::bond_order_q6(r, Box(3 * lattice), 0.51 * 3 * lattice));
 }

@@ -187,6 +187,18 @@ TEST_CASE("theory: Brownian rotor long-time rate", "[theory][brownian][rotation]
   }
 }
 
-TEST_CASE("theory: equipartition", "[theory][brownian]") {
-  CHECK(equipartition_energy(kT) == 1.5 * kT);  // physics.md s6: 3 kT/2 per particle
+TEST_CASE("theory: time scales and equipartition", "[theory][brownian]") {
+  // physics.md s4: the thesis's standard system (a = 1, m = 1, kT = 1, I = 0.4, dt_t = 0.01,
+  // dt_r = 0.003) has tau_t = a^2/D_t = 200 and tau_r = 1/D_r = 266.67, tau_t/tau_r = 3/4.
+  const double d_t = edbd_translational_diffusion(1.0, 1.0, 0.01);
+  const double d_r = edbd_rotational_diffusion(1.0, 0.4, 0.003);
+  CHECK(translational_time_scale(1.0, d_t) == Approx(200.0).epsilon(1e-14));
+  CHECK(rotational_time_scale(d_r) == Approx(800.0 / 3.0).epsilon(1e-14));
+  CHECK(translational_time_scale(1.0, d_t) / rotational_time_scale(d_r) == Approx(0.75).epsilon(1e-14));
+  // Non-unit parameters: tau_t = 2 m a^2/(kT dt).
+  CHECK(translational_time_scale(0.7, edbd_translational_diffusion(kT, m, dt)) ==
+        Approx(2.0 * m * 0.49 / (kT * dt)).epsilon(1e-14));
+  CHECK_THROWS(translational_time_scale(0.0, 1.0));
+  CHECK_THROWS(rotational_time_scale(0.0));
+  CHECK(equipartition_energy(kT) == 1.5 * kT);  // physics.md s6: 3 kT/2
 }

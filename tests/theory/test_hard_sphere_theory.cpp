@@ -1,7 +1,9 @@
 // Tests of src/theory/hard_sphere_theory.hpp: equations of state, Enskog, PY / Verlet-Weis structure.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "theory/hard_sphere_theory.hpp"
@@ -256,5 +258,25 @@ TEST_CASE("theory: BMCSL mixture equation of state", "[theory][hs]") {
     }
   CHECK(bmcsl_compressibility_factor(d, n) == Approx(1.0 + 2.0 * kPi / 3.0 * n * sum).epsilon(1e-13));
   CHECK_THROWS(bmcsl_compressibility_factor({}, n));
+  CHECK(cs_relative_accuracy == 0.003);  // physics.md s7: "within about 0.1-0.3 %"
 }
 
+TEST_CASE("theory: Q6 of the perfect fcc crystal", "[theory][hs]") {
+  // The 12 nearest-neighbour bonds (+-1, +-1, 0) and permutations, and the addition theorem
+  // Q6^2 = (1/144) sum_{b,b'} P_6(cos theta_bb').
+  std::vector<std::array<double, 3>> bonds;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c)
+        if (std::abs(a) + std::abs(b) + std::abs(c) == 2) bonds.push_back({double(a), double(b), double(c)});
+  REQUIRE(bonds.size() == 12);
+  const auto p6 = [](double x) {
+    const double x2 = x * x;
+    return (231.0 * x2 * x2 * x2 - 315.0 * x2 * x2 + 105.0 * x2 - 5.0) / 16.0;
+  };
+  double q2 = 0.0;
+  for (const auto& u : bonds)
+    for (const auto& v : bonds) q2 += p6((u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / 2.0) / 144.0;
+  CHECK(fcc_q6() == Approx(std::sqrt(q2)).epsilon(1e-15));
+  CHECK(fcc_q6() == Approx(0.574524).epsilon(1e-6));  // Steinhardt et al. 1983, table I
+}

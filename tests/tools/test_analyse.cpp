@@ -69,6 +69,13 @@ TEST_CASE("edbd-analyse combines independent trajectories and recovers the free 
   CHECK(std::abs(ds - d0) < 3.0 * ds_err + 0.02 * d0);
   CHECK(dl < d0 + 3.0 * dl_err);
   CHECK(scalar(results, "D_t_long_over_D0") == Approx(dl / d0));
+  // The free values and time scales (physics.md sec. 4) are written as exact scalars.
+  CHECK(scalar(results, "D0") == Approx(d0).epsilon(1e-15));
+  CHECK(scalar(results, "Dr0") == Approx(dr0).epsilon(1e-15));
+  CHECK(scalar(results, "tau_t") == Approx(0.8 * 0.8 / d0).epsilon(1e-15));
+  CHECK(scalar(results, "tau_r") == Approx(1.0 / dr0).epsilon(1e-15));
+  for (const char* exact : {"D0", "Dr0", "tau_t", "tau_r"})
+    CHECK(file.read_attribute<double>(std::string("/scalars/") + exact, "error") == 0.0);
 }
 
 TEST_CASE("edbd-analyse rejects a corrupt trajectory with one clear error and no output", "[tools][analyse][errors]") {
