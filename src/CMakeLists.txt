@@ -2,10 +2,6 @@
 add_library(edbd_base INTERFACE)
 target_include_directories(edbd_base INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-# Layer 0: hard-sphere theory (closed forms used by tests and analysis), header-only.
-add_library(edbd_theory INTERFACE)
-target_include_directories(edbd_theory INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-
 # Layer 1: the engine library (no I/O, no CLI).
 file(GLOB EDBD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_library(edbd_core STATIC ${EDBD_CORE_SOURCES})
@@ -23,11 +19,17 @@ file(GLOB EDBD_BD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bd/*.cpp
 add_library(edbd_bd STATIC ${EDBD_BD_SOURCES})
 target_link_libraries(edbd_bd PUBLIC edbd_core)
 
-# Layer 2: analysis library (observables of trajectories; no simulation code).
+# Layer 2: theory: closed forms (header-only, standard library only) and the predictions made by
+# Monte Carlo of the engine's collision rules (kinetic_cooling.cpp).
+file(GLOB EDBD_THEORY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/theory/*.cpp)
+add_library(edbd_theory STATIC ${EDBD_THEORY_SOURCES})
+target_link_libraries(edbd_theory PUBLIC edbd_core)
+
+# Layer 3: analysis library (observables of trajectories; no simulation code).
 file(GLOB EDBD_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp)
 add_library(edbd_analysis STATIC ${EDBD_ANALYSIS_SOURCES})
-target_link_libraries(edbd_analysis PUBLIC edbd_core edbd_theory)
-find_package(PkgConfig REQUIRED)  # FFTW3 (analysis/structure.cpp, S(k))
+target_link_libraries(edbd_analysis PUBLIC edbd_base edbd_core edbd_theory)
+find_package(PkgConfig REQUIRED)  # FFTW3 (analysis/structure_factor.cpp, S(k))
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 target_link_libraries(edbd_analysis PUBLIC PkgConfig::FFTW3)
 find_package(GSL REQUIRED)  # fits (analysis/fits.cpp)
@@ -46,6 +48,6 @@ file(GLOB EDBD_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
 add_library(edbd_io STATIC ${EDBD_IO_SOURCES})
 target_include_directories(edbd_io PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(edbd_io PUBLIC ${HDF5_C_DEFINITIONS})
-target_link_libraries(edbd_io PUBLIC edbd_base edbd_core edbd_analysis ${HDF5_C_LIBRARIES})
+target_link_libraries(edbd_io PUBLIC edbd_base edbd_core ${HDF5_C_LIBRARIES})
 
 add_subdirectory(tools)

@@ -222,7 +222,7 @@ void validate(const Config& config);
 CollisionRule collision_rule(const Config& config);
 
 // Options of the production run (produce): rule, kT, dt_t/dt_r (infinity in newtonian mode),
-// tc_time, neighbour skin, and the seed stage_seed(run.seed, "produce").
+// tc_time, neighbour skin, and the seed stage_seed(run.seed, RunStage::produce) (core/random.hpp).
 SimulationOptions simulation_options(const Config& config);
 
 // Options of the equilibration run: newtonian-elastic = smooth elastic Newtonian dynamics with
@@ -237,10 +237,6 @@ double moment_of_inertia(const Config& config);
 
 // N identical particles with the configured radius, mass and inertia factor (at the origin).
 ParticleState make_particles(const Config& config);
-
-// A seed for one stage derived from the run seed (splitmix64 of the seed and a hash of the
-// stage name): init, equilibrate and produce draw independent numbers from one run.seed.
-uint64_t stage_seed(uint64_t seed, std::string_view stage);
 
 // Names used in config files.
 std::string to_string(InitMethod m);

@@ -24,7 +24,10 @@ namespace {
 
 std::string where(std::string_view source, const YAML::Mark& mark) {
   std::string s(source);
-  if (mark.line >= 0) s += ":" + std::to_string(mark.line + 1);
+  if (mark.line >= 0) {
+    s += ':';
+    s += std::to_string(mark.line + 1);
+  }
   return s;
 }
 

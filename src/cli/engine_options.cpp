@@ -2,6 +2,7 @@
 #include "cli/config.hpp"
 #include "core/collision_rule_table.hpp"
 #include "core/mechanics.hpp"
+#include "core/random.hpp"
 
 namespace edbd::cli {
 
@@ -32,14 +33,14 @@ SimulationOptions simulation_options(const Config& config) {
     o.rotational_redraw_interval = infinity;
   }
   o.tc_time = config.dynamics.tc_time;
-  o.seed = stage_seed(config.run.seed, "produce");
+  o.seed = stage_seed(config.run.seed, RunStage::produce);
   o.neighbour_skin = config.dynamics.neighbour_skin;
   return o;
 }
 
 SimulationOptions equilibration_options(const Config& config) {
   SimulationOptions o = simulation_options(config);
-  o.seed = stage_seed(config.run.seed, "equilibrate");
+  o.seed = stage_seed(config.run.seed, RunStage::equilibrate);
   if (config.equilibrate.dynamics == EquilibrationDynamics::newtonian_elastic) {
     o.rule = SmoothRule{1.0};
     o.translational_redraw_interval = infinity;
@@ -66,19 +67,6 @@ ParticleState make_particles(const Config& config) {
   validate(config);
   return ParticleState::uniform(config.system.n_particles, config.system.radius, config.system.mass,
                                 config.system.inertia_factor);
-}
-
-uint64_t stage_seed(uint64_t seed, std::string_view stage) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a of the stage name
-  for (unsigned char ch : stage) {
-    h ^= ch;
-    h *= 1099511628211ull;
-  }
-  uint64_t z = seed ^ h;  // splitmix64 finaliser
-  z += 0x9e3779b97f4a7c15ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
 }
 
 }  // namespace edbd::cli

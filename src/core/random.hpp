@@ -55,6 +55,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <string_view>
 
 namespace edbd {
 
@@ -142,6 +143,39 @@ inline constexpr std::uint64_t max_event_index = (std::uint64_t{1} << stream_pur
 [[nodiscard]] constexpr std::uint64_t make_stream_id(RandomPurpose purpose, std::uint64_t event_index) {
   if (event_index > max_event_index) throw std::out_of_range("make_stream_id: event index >= 2^56");
   return static_cast<std::uint64_t>(purpose) << stream_purpose_shift | event_index;
+}
+
+// ------------------------------------------------------------------ stage seeds
+
+// The stages of a run: each draws from its own seed derived from the run seed (run.seed), so that
+// init, equilibrate and produce draw independent numbers from one seed.
+enum class RunStage { init, equilibrate, produce, theory_cooling };
+
+// The stage's name, the input of its seed (a stability contract like the bit layout above).
+[[nodiscard]] constexpr std::string_view stage_name(RunStage stage) {
+  switch (stage) {
+    case RunStage::init: return "init";
+    case RunStage::equilibrate: return "equilibrate";
+    case RunStage::produce: return "produce";
+    case RunStage::theory_cooling: return "theory-cooling";
+  }
+  return "";
+}
+
+// The seed of one stage: the splitmix64 finaliser of seed ^ FNV-1a(stage_name(stage)).
+[[nodiscard]] constexpr std::uint64_t stage_seed(std::uint64_t seed, RunStage stage) {
+  // FNV-1a of the stage name, from 1469598103934665603 (the standard offset basis without its
+  // last digit; kept, as it defines every seed so far)
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char ch : stage_name(stage)) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 1099511628211ull;
+  }
+  std::uint64_t z = seed ^ h;
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
 }
 
 // ------------------------------------------------------------------ bits -> doubles

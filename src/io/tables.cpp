@@ -8,7 +8,7 @@
 
 namespace edbd::io {
 
-void write_csv(const std::filesystem::path& path, const analysis::Table& table) {
+void write_csv(const std::filesystem::path& path, const Table& table) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     std::string text;
     for (std::size_t c = 0; c < table.columns.size(); ++c) text += (c ? "," : "") + table.columns[c];
@@ -27,13 +27,13 @@ void write_csv(const std::filesystem::path& path, const analysis::Table& table) 
   });
 }
 
-void write_results_file(const std::filesystem::path& path, const std::vector<analysis::Table>& tables,
+void write_results_file(const std::filesystem::path& path, const std::vector<Table>& tables,
                         const std::map<std::string, ScalarResult>& scalars, const Provenance& provenance) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     H5File file = H5File::create(tmp, path.string());
     file.write_string_attribute("/", "format", "edbd-analysis");
     file.write_attribute<int32_t>("/", "schema_version", 1);
-    for (const analysis::Table& t : tables) {
+    for (const Table& t : tables) {
       file.create_group("/" + t.name);
       for (std::size_t c = 0; c < t.columns.size(); ++c)
         file.write_dataset<double>("/" + t.name + "/" + t.columns[c], t.values[c].data(),

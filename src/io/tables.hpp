@@ -5,20 +5,20 @@
 #include <string>
 #include <vector>
 
-#include "analysis/table.hpp"
+#include "base/table.hpp"
 #include "io/provenance.hpp"
 
 namespace edbd::io {
 
 // CSV with a header line of column names; numbers in shortest round-trip form. Atomic.
-void write_csv(const std::filesystem::path& path, const analysis::Table& table);
+void write_csv(const std::filesystem::path& path, const Table& table);
 
 // One group per table (a dataset per column) plus /scalars (value and error attributes) and
 // /provenance. Atomic.
 struct ScalarResult {
   double value = 0.0, error = 0.0;
 };
-void write_results_file(const std::filesystem::path& path, const std::vector<analysis::Table>& tables,
+void write_results_file(const std::filesystem::path& path, const std::vector<Table>& tables,
                         const std::map<std::string, ScalarResult>& scalars, const Provenance& provenance);
 
 }  // namespace edbd::io

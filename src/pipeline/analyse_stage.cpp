@@ -3,10 +3,11 @@
 
 #include "analysis/bond_order.hpp"
 #include "analysis/correlations.hpp"
+#include "analysis/ensemble_table.hpp"
 #include "analysis/fits.hpp"
 #include "analysis/pressure.hpp"
-#include "analysis/structure.hpp"
-#include "analysis/table.hpp"
+#include "analysis/rdf.hpp"
+#include "analysis/structure_factor.hpp"
 #include "base/number_text.hpp"
 #include "core/mechanics.hpp"
 #include "io/atomic_file.hpp"
@@ -19,7 +20,6 @@ namespace edbd::pipeline {
 
 namespace {
 
-using analysis::Table;
 
 analysis::Estimate measured(double value, double error, double t_min, double t_max, int points,
                             std::string rule) {

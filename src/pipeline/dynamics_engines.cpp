@@ -5,7 +5,7 @@
 namespace edbd::pipeline {
 
 bd::BrownianOptions brownian_dynamics_options(const cli::Config& config, const ParticleState& particles,
-                                              std::string_view stage) {
+                                              RunStage stage) {
   cli::validate(config);
   const cli::DynamicsConfig& d = config.dynamics;
   const double kT = config.system.kT;
@@ -19,7 +19,7 @@ bd::BrownianOptions brownian_dynamics_options(const cli::Config& config, const P
                                                                            : bd::Integrator::euler_maruyama;
   o.translational_diffusion = bd::event_driven_translational_diffusion(particles, kT, d.dt_t);
   o.rotational_diffusion = bd::event_driven_rotational_diffusion(particles, kT, d.dt_r);
-  o.seed = cli::stage_seed(config.run.seed, stage);
+  o.seed = stage_seed(config.run.seed, stage);
   o.neighbour_skin = d.neighbour_skin;
   return o;
 }

@@ -11,6 +11,7 @@
 
 #include "bd/brownian_dynamics.hpp"
 #include "cli/config.hpp"
+#include "core/random.hpp"
 #include "core/simulation.hpp"
 #include "io/state_file.hpp"
 #include "pipeline/chunked_run.hpp"
@@ -22,7 +23,7 @@ namespace edbd::pipeline {
 // diffusion coefficients of the event-driven bath, D_t = kT dt_t / (2 m), D_r = kT dt_r / (2 I)
 // (physics.md sections 4 and 8), so that both methods simulate the same colloids.
 bd::BrownianOptions brownian_dynamics_options(const cli::Config& config, const ParticleState& particles,
-                                              std::string_view stage);
+                                              RunStage stage);
 
 // A fresh engine at the input state (all particles at one time), or the checkpointed engine.
 bd::BrownianDynamics start_brownian_dynamics(const io::StateFile& state, const bd::BrownianOptions& options);

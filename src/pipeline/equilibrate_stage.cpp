@@ -136,7 +136,7 @@ int equilibrate(const cli::Invocation& invocation) {
   if (config.dynamics.method == cli::DynamicsMethod::brownian_dynamics &&
       config.equilibrate.dynamics == cli::EquilibrationDynamics::production) {
     bd::BrownianDynamics sim =
-        start_brownian_dynamics(start, brownian_dynamics_options(config, start.particles, "equilibrate"));
+        start_brownian_dynamics(start, brownian_dynamics_options(config, start.particles, RunStage::equilibrate));
     return run_equilibration(invocation, sim, start, checkpointer);
   }
   Simulation sim = start_engine(start, cli::equilibration_options(config));

@@ -8,7 +8,7 @@ namespace edbd::pipeline {
 
 io::StateFile initial_state(const cli::Invocation& invocation) {
   const cli::Config& config = invocation.config;
-  const uint64_t seed = cli::stage_seed(config.run.seed, "init");
+  const uint64_t seed = stage_seed(config.run.seed, RunStage::init);
   const double phi = config.system.packing_fraction;
   ParticleState particles = cli::make_particles(config);
   // The engine needs a box of at least ~4 contact distances (its neighbour search): say so

@@ -174,7 +174,7 @@ int produce(const cli::Invocation& invocation, double stop_after, bool restart) 
   const ProductionStart from{start, resume, checkpointer};
   if (config.dynamics.method == cli::DynamicsMethod::brownian_dynamics) {
     bd::BrownianDynamics sim =
-        start_brownian_dynamics(start, brownian_dynamics_options(config, start.particles, "produce"));
+        start_brownian_dynamics(start, brownian_dynamics_options(config, start.particles, RunStage::produce));
     return run_production(invocation, sim, from, stop_after, config.system.kT);
   }
   const SimulationOptions options = cli::simulation_options(config);

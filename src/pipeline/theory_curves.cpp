@@ -6,18 +6,17 @@
 #include <functional>
 #include <ostream>
 
-#include "analysis/kinetic_cooling.hpp"
 #include "base/number_text.hpp"
+#include "core/random.hpp"
 #include "io/tables.hpp"
 #include "pipeline/stages.hpp"
 #include "theory/free_brownian.hpp"
 #include "theory/hard_sphere_theory.hpp"
+#include "theory/kinetic_cooling.hpp"
 
 namespace edbd::pipeline {
 
 namespace {
-
-using analysis::Table;
 
 // A table of the abscissa `x_name` = xs and one column per (name, f(x)).
 Table tabulate(const std::string& name, const std::string& x_name, const std::vector<double>& xs,
@@ -192,15 +191,15 @@ Table cooling_curve(const cli::Config& config, std::ostream& log) {
         << " ignored (the TC model is not homogeneous; the cooling curve uses the rule without it)\n";
   const CollisionRule rule = cli::collision_rule(config);
   const double phi = config.system.packing_fraction, kT = config.system.kT;
-  analysis::CoolingGas gas;
+  theory::CoolingGas gas;
   gas.species = {config.system.mass, config.system.radius, cli::moment_of_inertia(config)};
   gas.number_density = theory::number_density(phi, config.system.radius);
   gas.contact_value = theory::cs_contact_value(phi);
   const auto samples =
-      analysis::draw_collision_samples(cooling_samples, cli::stage_seed(config.run.seed, "theory-cooling"));
-  const auto table = analysis::tabulate_collision_averages(rule, gas.species, kT, cooling_table_points, samples);
+      theory::draw_collision_samples(cooling_samples, stage_seed(config.run.seed, RunStage::theory_cooling));
+  const auto table = theory::tabulate_collision_averages(rule, gas.species, kT, cooling_table_points, samples);
   const auto states =
-      analysis::integrate_kinetic_cooling(table, gas, kT, kT, cooling_times(config), cooling_steps_per_collision);
+      theory::integrate_kinetic_cooling(table, gas, kT, kT, cooling_times(config), cooling_steps_per_collision);
   std::vector<double> t, T_tr, T_rot, E_tr, E_rot;
   for (const auto& s : states) {
     t.push_back(s.t);

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/table.hpp"
+#include "base/table.hpp"
 #include "cli/config.hpp"
 #include "cli/program.hpp"
 
@@ -25,15 +25,15 @@ std::string theory_curves_help();
 
 // The table of one curve. Throws cli::UsageError for an unknown name or a curve the config does not
 // allow (cooling in Brownian mode); notes (e.g. an ignored tc_time) go to `log`.
-analysis::Table theory_curve(const std::string& curve, const cli::Config& config, std::ostream& log);
+Table theory_curve(const std::string& curve, const cli::Config& config, std::ostream& log);
 
 // The single curves (see theory_curves_help() for grids and columns).
-analysis::Table equation_of_state_curve();
-analysis::Table rdf_curve(const cli::Config& config);
-analysis::Table structure_factor_curve(const cli::Config& config);
-analysis::Table diffusion_curve();
-analysis::Table free_particle_curve(const cli::Config& config);
-analysis::Table cooling_curve(const cli::Config& config, std::ostream& log);
+Table equation_of_state_curve();
+Table rdf_curve(const cli::Config& config);
+Table structure_factor_curve(const cli::Config& config);
+Table diffusion_curve();
+Table free_particle_curve(const cli::Config& config);
+Table cooling_curve(const cli::Config& config, std::ostream& log);
 
 // Times of the free-particle curve: 40 log-spaced points per decade from produce.min_lag to
 // produce.duration (both included) united with dt_t j/20, j = 1 .. 400 (to 20 dt_t); sorted, unique.
@@ -43,9 +43,9 @@ std::vector<double> free_particle_times(const cli::Config& config);
 // produce.min_lag below produce.duration; sorted, unique (400 unless two coincide exactly).
 std::vector<double> cooling_times(const cli::Config& config);
 
-// Monte Carlo settings of the cooling curve (kinetic_cooling.hpp): table points in
+// Monte Carlo settings of the cooling curve (theory/kinetic_cooling.hpp): table points in
 // x = T_rot/(T_tr + T_rot), samples (common random numbers, seed stage_seed(run.seed,
-// "theory-cooling")), RK4 steps per Enskog collision time.
+// RunStage::theory_cooling)), RK4 steps per Enskog collision time.
 inline constexpr std::size_t cooling_table_points = 81;
 inline constexpr std::size_t cooling_samples = 200000;
 inline constexpr double cooling_steps_per_collision = 20.0;

@@ -10,7 +10,8 @@
 #include <random>
 #include <vector>
 
-#include "analysis/structure.hpp"
+#include "analysis/rdf.hpp"
+#include "analysis/structure_factor.hpp"
 #include "core/initial_state.hpp"
 #include "core/simulation.hpp"
 #include "support/systems.hpp"

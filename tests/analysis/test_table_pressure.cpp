@@ -4,10 +4,11 @@
 #include <cmath>
 #include <random>
 
+#include "analysis/ensemble_table.hpp"
 #include "analysis/pressure.hpp"
-#include "analysis/table.hpp"
 
 using namespace edbd::analysis;
+using edbd::Table;
 
 TEST_CASE("analysis: ensemble table gives mean and standard error across systems", "[analysis]") {
   Table a{"msd", {}, {}}, b{"msd", {}, {}}, c{"msd", {}, {}};

@@ -12,6 +12,7 @@
 
 #include "cli/config.hpp"
 #include "cli/config_text.hpp"
+#include "core/random.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace edbd::cli;
@@ -476,7 +477,7 @@ TEST_CASE("cli: simulation options and particles come from the config", "[cli]")
   CHECK(o.tc_time == 1e-4);
   CHECK(o.neighbour_skin == 0.3);
   CHECK(std::get<WaltonRule>(o.rule).friction == 0.1);
-  CHECK(o.seed == stage_seed(11, "produce"));
+  CHECK(o.seed == edbd::stage_seed(11, edbd::RunStage::produce));
 
   const SimulationOptions e = equilibration_options(c);
   CHECK(std::holds_alternative<SmoothRule>(e.rule));
@@ -484,7 +485,7 @@ TEST_CASE("cli: simulation options and particles come from the config", "[cli]")
   CHECK(std::isinf(e.translational_redraw_interval));
   CHECK(std::isinf(e.rotational_redraw_interval));
   CHECK(e.kT == 2.5);
-  CHECK(e.seed == stage_seed(11, "equilibrate"));
+  CHECK(e.seed == edbd::stage_seed(11, edbd::RunStage::equilibrate));
   CHECK(e.seed != o.seed);
   apply_override(c, "equilibrate.dynamics=production");
   CHECK(equilibration_options(c).translational_redraw_interval == 0.02);
@@ -494,8 +495,6 @@ TEST_CASE("cli: simulation options and particles come from the config", "[cli]")
   CHECK(std::isinf(n.translational_redraw_interval));
   CHECK(std::isinf(n.rotational_redraw_interval));
 
-  CHECK(stage_seed(11, "init") != stage_seed(12, "init"));
-  CHECK(stage_seed(11, "init") == stage_seed(11, "init"));
 
   Config p = with(
       {"system.n_particles=32", "system.radius=0.5", "system.mass=3", "system.inertia_factor=0.5"});

@@ -13,6 +13,9 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <set>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 using namespace edbd;
@@ -458,4 +461,33 @@ TEST_CASE("random: normal() has the N(0,1) tail probabilities and bin frequencie
     CHECK(m > 2000);
     CHECK(std::sqrt(m) * d < 1.9495);
   }
+}
+
+TEST_CASE("random: stage seeds are fixed, distinct per stage and per run seed") {
+  using edbd::RunStage;
+  using edbd::stage_seed;
+  // Known answers (a stability contract: every stage's numbers, hence every result, follow from
+  // them): splitmix64 of seed ^ an FNV-1a hash of the stage name, computed independently here.
+  // The hash starts from 1469598103934665603, the standard FNV offset basis 14695981039346656037
+  // without its last digit, as the code always did (changing it would change every seed).
+  const auto reference = [](std::uint64_t seed, std::string_view name) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
+    std::uint64_t z = (seed ^ h) + 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  };
+  const std::pair<RunStage, const char*> stages[] = {{RunStage::init, "init"},
+                                                     {RunStage::equilibrate, "equilibrate"},
+                                                     {RunStage::produce, "produce"},
+                                                     {RunStage::theory_cooling, "theory-cooling"}};
+  std::set<std::uint64_t> seen;
+  for (const std::uint64_t seed : {0ull, 1ull, 11ull, 18446744073709551615ull})
+    for (const auto& [stage, name] : stages) {
+      CHECK(edbd::stage_name(stage) == name);
+      CHECK(stage_seed(seed, stage) == reference(seed, name));
+      CHECK(seen.insert(stage_seed(seed, stage)).second);
+    }
+  static_assert(stage_seed(1, RunStage::init) == stage_seed(1, RunStage::init));
 }

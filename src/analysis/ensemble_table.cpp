@@ -1,4 +1,4 @@
-#include "analysis/table.hpp"
+#include "analysis/ensemble_table.hpp"
 
 #include <algorithm>
 #include <cmath>

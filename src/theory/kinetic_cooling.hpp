@@ -38,7 +38,7 @@
 #include "core/collision_rules.hpp"
 #include "theory/homogeneous_cooling.hpp"
 
-namespace edbd::analysis {
+namespace edbd::theory {
 
 // Identical spheres: mass m, radius a (sigma = 2a), moment of inertia I (not the factor k).
 struct SphereSpecies {
@@ -92,4 +92,4 @@ std::vector<theory::CoolingState> integrate_kinetic_cooling(const CollisionTable
                                                             const std::vector<double>& times,
                                                             double steps_per_collision = 20.0);
 
-}  // namespace edbd::analysis
+}  // namespace edbd::theory

@@ -1,10 +1,11 @@
 #pragma once
-// A named-column table of doubles: what the analysis hands to the writers (HDF5 and CSV).
+// A named-column table of doubles: what the analysis and the theory curves hand to the writers
+// (io/tables.hpp: HDF5 and CSV). A plain value type below both.
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace edbd::analysis {
+namespace edbd {
 
 struct Table {
   std::string name;                        // e.g. "msd"
@@ -25,10 +26,4 @@ struct Table {
   }
 };
 
-// Mean and standard error across independent systems of tables with the same abscissa: the
-// first column is kept, every other column c becomes c (mean) and c_se (standard error of the
-// mean over systems; zero for a single system), except per-system error columns "*_err", which
-// become the propagated error of the mean, sqrt(sum e^2) / M. Throws if the abscissae differ.
-Table ensemble_table(const std::vector<Table>& systems);
-
-}  // namespace edbd::analysis
+}  // namespace edbd

@@ -1,4 +1,4 @@
-// Tests of src/analysis/kinetic_cooling.hpp: the Monte Carlo of the collision rule in the
+// Tests of src/theory/kinetic_cooling.hpp: the Monte Carlo of the collision rule in the
 // molecular-chaos approximation and the cooling ODE built on it. Non-unit mass, radius, inertia and
 // temperature on purpose; fixed seeds; tolerances from the Monte Carlo standard errors (SE).
 #include <catch2/catch.hpp>
@@ -8,12 +8,12 @@
 #include <cstdio>
 #include <vector>
 
-#include "analysis/kinetic_cooling.hpp"
 #include "theory/hard_sphere_theory.hpp"
 #include "theory/homogeneous_cooling.hpp"
+#include "theory/kinetic_cooling.hpp"
 
 using namespace edbd;
-using namespace edbd::analysis;
+using namespace edbd::theory;
 
 namespace {
 
@@ -59,7 +59,7 @@ CollisionTable shifted(CollisionTable t, double tr_shift, double rot_shift) {
 
 }  // namespace
 
-TEST_CASE("kinetic cooling: collision-weighted samples", "[analysis][cooling]") {
+TEST_CASE("kinetic cooling: collision-weighted samples", "[theory][cooling]") {
   const CollisionSamples& s = samples();
   REQUIRE(s.size() == kSamples);
   // Rayleigh(1): mean sqrt(pi/2), mean square 2; standard normals: mean 0, variance 1.
@@ -82,7 +82,7 @@ TEST_CASE("kinetic cooling: collision-weighted samples", "[analysis][cooling]") 
   }
 }
 
-TEST_CASE("kinetic cooling: constant beta agrees with the closed-form ODE", "[analysis][cooling]") {
+TEST_CASE("kinetic cooling: constant beta agrees with the closed-form ODE", "[theory][cooling]") {
   for (double beta : {0.5, -0.5}) {
     INFO("beta = " << beta);
     const double e_n = 0.9;
@@ -128,7 +128,7 @@ TEST_CASE("kinetic cooling: constant beta agrees with the closed-form ODE", "[an
   }
 }
 
-TEST_CASE("kinetic cooling: smooth elastic spheres change no energy", "[analysis][cooling]") {
+TEST_CASE("kinetic cooling: smooth elastic spheres change no energy", "[theory][cooling]") {
   // The impulse is along n = z exactly, so spins are untouched (dE_rot = 0 exactly) and only v_z
   // flips. For the translational part every sample is exactly 0 where m_ij = m/2 and dp/m are exact
   // (m a power of two); otherwise it is rounding of the reduced mass (|h_tr| ~ 1e-16).
@@ -157,7 +157,7 @@ TEST_CASE("kinetic cooling: smooth elastic spheres change no energy", "[analysis
   }
 }
 
-TEST_CASE("kinetic cooling: perfectly rough elastic spheres conserve energy and equipartition", "[analysis][cooling]") {
+TEST_CASE("kinetic cooling: perfectly rough elastic spheres conserve energy and equipartition", "[theory][cooling]") {
   const CollisionRule rule = WaltonRule{1.0, infinity, 1.0};
   const CollisionTable table = tabulate_collision_averages(rule, species(), kT0, kPoints, samples());
   // every collision conserves the pair's energy: h_tr + h_rot is rounding
@@ -186,7 +186,7 @@ TEST_CASE("kinetic cooling: perfectly rough elastic spheres conserve energy and 
   CHECK(traj.back().T_rot == Approx(traj[traj.size() - 2].T_rot).epsilon(1e-9));
 }
 
-TEST_CASE("kinetic cooling: per-collision averages are homogeneous of degree two in the velocities", "[analysis][cooling]") {
+TEST_CASE("kinetic cooling: per-collision averages are homogeneous of degree two in the velocities", "[theory][cooling]") {
   const std::vector<CollisionRule> rules{WaltonRule{0.8, 0.5, 1.0}, WaltonRule{0.9, infinity, -0.3},
                                          ThesisCoulombRule{0.3, 0.8 * pi}, EnergyConservingRule{0.3},
                                          SmoothRule{0.7}};
@@ -212,7 +212,7 @@ TEST_CASE("kinetic cooling: per-collision averages are homogeneous of degree two
   }
 }
 
-TEST_CASE("kinetic cooling: Coulomb friction mu = 0 is the smooth rule", "[analysis][cooling]") {
+TEST_CASE("kinetic cooling: Coulomb friction mu = 0 is the smooth rule", "[theory][cooling]") {
   for (double e_n : {0.8, 1.0}) {
     const CollisionTable smooth = tabulate_collision_averages(SmoothRule{e_n}, species(), kT0, 21, samples());
     const CollisionTable coulomb = tabulate_collision_averages(coulomb_rule(0.0, e_n), species(), kT0, 21, samples());
@@ -227,7 +227,7 @@ TEST_CASE("kinetic cooling: Coulomb friction mu = 0 is the smooth rule", "[analy
     CHECK(std::abs(t.h_tr[k] + (1 - 0.64) * (1 - t.x[k])) < 5 * t.h_tr_se[k] + 1e-15);
 }
 
-TEST_CASE("kinetic cooling: bad arguments", "[analysis][cooling]") {
+TEST_CASE("kinetic cooling: bad arguments", "[theory][cooling]") {
   CHECK_THROWS_AS(collision_averages(SmoothRule{1.0}, species(), -1.0, 0.0, samples()), std::invalid_argument);
   CHECK_THROWS_AS(collision_averages(SmoothRule{1.5}, species(), 1.0, 0.0, samples()), std::invalid_argument);
   CHECK_THROWS_AS(collision_averages(SmoothRule{1.0}, SphereSpecies{0.0, 1.0, 1.0}, 1.0, 0.0, samples()),

@@ -1,6 +1,6 @@
 // Homogeneous cooling under any collision rule in the molecular-chaos approximation; see
 // kinetic_cooling.hpp for the method.
-#include "analysis/kinetic_cooling.hpp"
+#include "theory/kinetic_cooling.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "core/random.hpp"
 #include "theory/hard_sphere_theory.hpp"
 
-namespace edbd::analysis {
+namespace edbd::theory {
 
 namespace {
 
@@ -142,4 +142,4 @@ std::vector<theory::CoolingState> integrate_kinetic_cooling(const CollisionTable
   return theory::integrate_two_temperatures(rhs, T_tr0, T_rot0, times, max_step);
 }
 
-}  // namespace edbd::analysis
+}  // namespace edbd::theory
