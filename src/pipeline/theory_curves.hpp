@@ -1,7 +1,7 @@
 #pragma once
 // Theory curves for the workflow's figures (the program edbd-theory): every curve is evaluated by the
 // theory library (src/theory) or, for homogeneous cooling under a general rule, by
-// analysis/kinetic_cooling.hpp, with the physical parameters of the run config (system.radius,
+// theory/kinetic_cooling.hpp, with the physical parameters of the run config (system.radius,
 // system.mass, system.kT, system.inertia_factor, system.packing_fraction, dynamics.*,
 // produce.min_lag, produce.duration, analyse.fs_k_sigma, run.seed), so that plotting scripts never
 // re-implement a formula. Each curve is a table whose first column is the abscissa; the column names

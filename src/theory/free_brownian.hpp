@@ -152,7 +152,7 @@ inline double newtonian_rotor_orientational_correlation(int l, double t, double 
   return free_rotor_factor(l, t, kT, inertia);
 }
 
-// Ideal rotational diffusion <P_l(t)> = exp(-l(l+1) D_r t) (physics.md s6, reference s3).
+// Ideal rotational diffusion <P_l(t)> = exp(-l(l+1) D_r t) (physics.md s6, references.md s3).
 inline double rotational_diffusion_correlation(int l, double t, double D_r) {
   return std::exp(-l * (l + 1) * D_r * t);
 }

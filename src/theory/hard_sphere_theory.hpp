@@ -4,8 +4,8 @@
 // library. Every function takes its physical parameters explicitly (volume fraction phi, diameter
 // sigma, mass, kT); nothing assumes m = 1, a = 1 or kT = 1.
 //
-// Sources: /work/shared/docs/physics.md sections 6, 7 and /work/shared/reference/README.md sections
-// 2, 3 (cited below as "physics.md s7" and "reference s3"). Literature: Carnahan & Starling, J. Chem.
+// Sources: docs/physics.md sections 6, 7 and docs/references.md sections 2, 3 (cited below as
+// "physics.md s7" and "references.md s3"). Literature: Carnahan & Starling, J. Chem.
 // Phys. 51, 635 (1969); Wertheim, PRL 10, 321 (1963); Thiele, J. Chem. Phys. 39, 474 (1963);
 // Baxter, Aust. J. Phys. 21, 563 (1968) (real-space factorisation of the Ornstein-Zernike equation);
 // Verlet & Weis, Phys. Rev. A 5, 939 (1972); van Blaaderen et al., J. Chem. Phys. 96, 4591 (1992).
@@ -45,7 +45,7 @@ inline double number_density_from_diameter(double phi, double sigma) { return nu
 // Equations of state
 // ---------------------------------------------------------------------------------------------
 
-// Carnahan-Starling Z = PV/(NkT) = (1 + phi + phi^2 - phi^3)/(1 - phi)^3 (physics.md s7, reference s3).
+// Carnahan-Starling Z = PV/(NkT) = (1 + phi + phi^2 - phi^3)/(1 - phi)^3 (physics.md s7, references.md s3).
 inline double cs_compressibility_factor(double phi) {
   detail::require_phi(phi);
   const double om = 1.0 - phi;
@@ -63,7 +63,7 @@ inline constexpr double cs_relative_accuracy = 0.003;
 // density n = N/V:
 //   Z = 1/(1 - x3) + 3 x1 x2/(x0 (1 - x3)^2) + (3 - x3) x2^3/(x0 (1 - x3)^3),
 //   x_k = (pi/6) n <sigma^k>  (the mean over the spheres; x3 = phi).
-// For one species it is Carnahan-Starling; accuracy like CS.
+// For one species it is Carnahan-Starling; accuracy like CS (references.md s3).
 inline double bmcsl_compressibility_factor(const std::vector<double>& diameters, double number_density) {
   if (diameters.empty()) throw std::invalid_argument("theory: BMCSL needs at least one diameter");
   double x[4] = {0, 0, 0, 0};
@@ -76,7 +76,7 @@ inline double bmcsl_compressibility_factor(const std::vector<double>& diameters,
          (3.0 - x[3]) * x[2] * x[2] * x[2] / (x[0] * om * om * om);
 }
 
-// Carnahan-Starling contact value g(sigma+) = (1 - phi/2)/(1 - phi)^3 (physics.md s7, reference s3).
+// Carnahan-Starling contact value g(sigma+) = (1 - phi/2)/(1 - phi)^3 (physics.md s7, references.md s3).
 inline double cs_contact_value(double phi) {
   detail::require_phi(phi);
   const double om = 1.0 - phi;
@@ -92,14 +92,14 @@ inline double cs_structure_factor_zero(double phi) {
   return om * om * om * om / (1.0 + 4.0 * phi + 4.0 * p2 - 4.0 * p2 * phi + p2 * p2);
 }
 
-// Percus-Yevick virial route Z_v = (1 + 2phi + 3phi^2)/(1 - phi)^2 (reference s3).
+// Percus-Yevick virial route Z_v = (1 + 2phi + 3phi^2)/(1 - phi)^2 (references.md s3).
 inline double py_virial_compressibility_factor(double phi) {
   detail::require_phi(phi);
   const double om = 1.0 - phi;
   return (1.0 + 2.0 * phi + 3.0 * phi * phi) / (om * om);
 }
 
-// Percus-Yevick compressibility route Z_c = (1 + phi + phi^2)/(1 - phi)^3 (reference s3).
+// Percus-Yevick compressibility route Z_c = (1 + phi + phi^2)/(1 - phi)^3 (references.md s3).
 inline double py_compressibility_route_factor(double phi) {
   detail::require_phi(phi);
   const double om = 1.0 - phi;
@@ -113,7 +113,7 @@ inline double py_contact_value(double phi) {
   return (1.0 + 0.5 * phi) / (om * om);
 }
 
-// PY S(0) = (1 - phi)^4/(1 + 2 phi)^2 = 1/(d(n Z_c)/dn) (Wertheim 1963; reference s3).
+// PY S(0) = (1 - phi)^4/(1 + 2 phi)^2 = 1/(d(n Z_c)/dn) (Wertheim 1963; references.md s3).
 inline double py_structure_factor_zero(double phi) {
   detail::require_phi(phi);
   const double om = 1.0 - phi;
@@ -125,7 +125,7 @@ inline double py_structure_factor_zero(double phi) {
 // Nelson, Ronchetti, Phys. Rev. B 28, 784 (1983)). By the addition theorem
 // Q6^2 = (1/144) sum_{b,b'} P_6(cos theta_bb'); every fcc bond sees the 12 bonds at cosines
 // 1, 1/2 (4), 0 (2), -1/2 (4), -1, so Q6^2 = (2 + 8 P_6(1/2) + 2 P_6(0))/12 = 169/512 and
-// Q6 = 13/(16 sqrt 2) = 0.574524.
+// Q6 = 13/(16 sqrt 2) = 0.574524 (references.md s3).
 inline double fcc_q6() { return 13.0 / (16.0 * std::sqrt(2.0)); }
 
 // ---------------------------------------------------------------------------------------------
@@ -173,10 +173,10 @@ inline double enskog_self_diffusion_cs(double phi, double sigma, double kT, doub
 // Dilute Brownian limit without hydrodynamics D_L/D_0 = 1 - 2 phi (first order only; physics.md s7).
 inline double dilute_brownian_long_time_ratio(double phi) { return 1.0 - 2.0 * phi; }
 
-// van Blaaderen et al. 1992: D_s^short/D_0 = (1 - phi)/(1 + 1.5 phi) (reference s2, with hydrodynamics).
+// van Blaaderen et al. 1992: D_s^short/D_0 = (1 - phi)/(1 + 1.5 phi) (references.md s2, with hydrodynamics).
 inline double van_blaaderen_short_time_ratio(double phi) { return (1.0 - phi) / (1.0 + 1.5 * phi); }
 
-// van Blaaderen et al. 1992: D_s^long/D_0 = (1 - phi)^3/(1 + 1.5 phi + 2 phi^2 + 3 phi^3) (reference s2).
+// van Blaaderen et al. 1992: D_s^long/D_0 = (1 - phi)^3/(1 + 1.5 phi + 2 phi^2 + 3 phi^3) (references.md s2).
 inline double van_blaaderen_long_time_ratio(double phi) {
   const double om = 1.0 - phi;
   return om * om * om / (1.0 + 1.5 * phi + 2.0 * phi * phi + 3.0 * phi * phi * phi);
@@ -188,7 +188,7 @@ inline double van_blaaderen_long_time_ratio(double phi) {
 
 // Coefficients of Wertheim's direct correlation c(r) = -(alpha + beta x + gamma x^3), x = r/sigma < 1,
 // c = 0 for x > 1, with alpha = (1+2phi)^2/(1-phi)^4, beta = -6 phi (1+phi/2)^2/(1-phi)^4,
-// gamma = phi alpha/2 (reference s3, written there for sigma = 1).
+// gamma = phi alpha/2 (references.md s3, written there for sigma = 1).
 struct PyDirectCorrelationCoefficients {
   double alpha, beta, gamma;
 };
@@ -201,7 +201,7 @@ inline PyDirectCorrelationCoefficients py_direct_correlation_coefficients(double
   return {alpha, beta, 0.5 * phi * alpha};
 }
 
-// c(r) in real space (dimensionless; r and sigma in the same length unit) (reference s3).
+// c(r) in real space (dimensionless; r and sigma in the same length unit) (references.md s3).
 inline double py_direct_correlation_r(double r, double phi, double sigma) {
   detail::require_positive(sigma, "theory: sigma must be > 0");
   const auto c = py_direct_correlation_coefficients(phi);
@@ -242,16 +242,16 @@ inline double py_direct_correlation_q(double q, double phi, double sigma) {
   return -4.0 * kPi * sigma * sigma * sigma * (c.alpha * j2 + c.beta * j3 + c.gamma * j5);
 }
 
-// PY structure factor S(k) = 1/(1 - n c(k)), n = 6 phi/(pi sigma^3) (reference s3).
+// PY structure factor S(k) = 1/(1 - n c(k)), n = 6 phi/(pi sigma^3) (references.md s3).
 inline double py_structure_factor(double k, double phi, double sigma) {
   const double n = number_density_from_diameter(phi, sigma);
   return 1.0 / (1.0 - n * py_direct_correlation_q(k, phi, sigma));
 }
 
-// Verlet-Weis shifted volume fraction phi_VW = phi (1 - phi/16) (reference s3).
+// Verlet-Weis shifted volume fraction phi_VW = phi (1 - phi/16) (references.md s3).
 inline double verlet_weis_phi(double phi) { return phi * (1.0 - phi / 16.0); }
 
-// Verlet-Weis corrected S(k) = S_PY(k_VW; phi_VW), k_VW = k (phi_VW/phi)^(1/3), same sigma (reference s3).
+// Verlet-Weis corrected S(k) = S_PY(k_VW; phi_VW), k_VW = k (phi_VW/phi)^(1/3), same sigma (references.md s3).
 // (This is the density/length shift only; the VW short-range correction to g(r) has no effect
 // included here.)
 inline double verlet_weis_structure_factor(double k, double phi, double sigma) {

@@ -96,7 +96,7 @@ struct CoolingState {
 };
 
 // Classical RK4 of a two-temperature ODE {dT_tr/dt, dT_rot/dt} = rhs(T_tr, T_rot) (any right-hand
-// side: the closed-form cooling ODE below, or a tabulated one such as analysis/kinetic_cooling.hpp).
+// side: the closed-form cooling ODE below, or a tabulated one such as theory/kinetic_cooling.hpp).
 // Returns the state at each requested time (non-decreasing, >= 0; the integration starts at t = 0
 // from (T_tr0, T_rot0)). Each gap between requested times is cut into ceil(gap/h_max) equal steps,
 // h_max = max_step(T_tr, T_rot) evaluated once at the start of the gap (> 0; infinity = no step, for
