@@ -6,14 +6,35 @@ include(Catch)
 add_library(edbd_catch_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp)
 target_link_libraries(edbd_catch_main PUBLIC Catch2::Catch2)
 
-# One test executable per source layer; every TEST_CASE becomes its own CTest test.
+# Every TEST_CASE of `target` becomes its own CTest test "<prefix>: <name>"; those tagged [slow]
+# (more than about 10 s on an idle machine) get the CTest label "slow", so that `ctest -LE slow`
+# is the quick loop (docs/architecture.md, Conventions). Catch2 2 has no tags-as-labels: the
+# tagged and untagged tests are discovered apart.
+function(edbd_discover_tests target prefix timeout sources)
+  set(slow FALSE)
+  foreach(source ${sources})
+    file(STRINGS ${source} tagged REGEX "\\[slow\\]")
+    if(tagged)
+      set(slow TRUE)
+    endif()
+  endforeach()
+  if(slow)
+    catch_discover_tests(${target} TEST_PREFIX "${prefix}: " TEST_SPEC "~[slow]" PROPERTIES TIMEOUT ${timeout})
+    catch_discover_tests(${target} TEST_PREFIX "${prefix}: " TEST_SPEC "[slow]"
+                         PROPERTIES TIMEOUT ${timeout} LABELS slow)
+  else()
+    catch_discover_tests(${target} TEST_PREFIX "${prefix}: " PROPERTIES TIMEOUT ${timeout})
+  endif()
+endfunction()
+
+# One test executable per source layer.
 foreach(layer base core bd theory cli io analysis)
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(layer_tests)
     add_executable(test_${layer} ${layer_tests})
     target_link_libraries(test_${layer} PRIVATE edbd_core edbd_theory edbd_catch_main)
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/*.hpp
-    catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: " PROPERTIES TIMEOUT 900)
+    edbd_discover_tests(test_${layer} ${layer} 900 "${layer_tests}")
   endif()
 endforeach()
 if(TARGET test_bd)
@@ -48,7 +69,7 @@ if(tools_tests AND TARGET edbd-init AND TARGET edbd-equilibrate AND TARGET edbd-
     EDBD_EXPORT_PROGRAM="$<TARGET_FILE:edbd-export>"
     EDBD_THEORY_PROGRAM="$<TARGET_FILE:edbd-theory>")
   add_dependencies(test_tools edbd-init edbd-equilibrate edbd-produce edbd-analyse edbd-export edbd-theory)
-  catch_discover_tests(test_tools TEST_PREFIX "tools: " PROPERTIES TIMEOUT 300)
+  edbd_discover_tests(test_tools tools 300 "${tools_tests}")
 endif()
 
 # Reference data (analysis/reference/*.yaml): schema, loader and checker; Debian's python3 as for
@@ -56,6 +77,16 @@ endif()
 add_test(NAME "reference: schema and loader"
          COMMAND /usr/bin/python3 -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/analysis/tests -v)
 set_tests_properties("reference: schema and loader" PROPERTIES TIMEOUT 300)
+
+# The layer rule of docs/architecture.md (which src folder may include which), and the check itself
+# on trees that break it.
+add_test(NAME "layers: every include in src/ follows docs/architecture.md"
+         COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py
+                 ${PROJECT_SOURCE_DIR}/docs/architecture.md ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME "layers: the check fails on an include across the layers"
+         COMMAND /usr/bin/python3 -B -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/layers -p "test_*.py" -v)
+set_tests_properties("layers: every include in src/ follows docs/architecture.md"
+                     "layers: the check fails on an include across the layers" PROPERTIES TIMEOUT 60)
 
 # The SLURM profile's status command against stand-in sacct and scontrol (every job state).
 add_test(NAME "cluster: status command maps every SLURM job state"
@@ -80,12 +111,12 @@ if(SNAKEMAKE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_tiny_workflow.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
   set_tests_properties("workflow: tiny config end to end (figures, key numbers, reruns)"
-                       PROPERTIES TIMEOUT 2400 COST 200 FIXTURES_SETUP tiny_workflow)
+                       PROPERTIES TIMEOUT 2400 LABELS slow COST 200 FIXTURES_SETUP tiny_workflow)
   add_test(NAME "workflow: single figures alone from an empty results folder"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/run_single_figures.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/workflow-single)
   set_tests_properties("workflow: single figures alone from an empty results folder"
-                       PROPERTIES TIMEOUT 900 COST 60)
+                       PROPERTIES TIMEOUT 900 LABELS slow COST 60)
 
   # The cluster path on a real single-node SLURM that the tests start and stop themselves
   # (tests/cluster/local_slurm.sh; skipped, exit 77, where its daemons cannot start): the tiny
@@ -95,22 +126,22 @@ if(SNAKEMAKE)
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-tiny
                    ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
   set_tests_properties("cluster: tiny workflow through the SLURM profile equals the local run"
-                       PROPERTIES TIMEOUT 3000 COST 250 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
+                       PROPERTIES TIMEOUT 3000 LABELS slow COST 250 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
   # A production stopped at its wall-time limit (SIGTERM checkpoint) is resubmitted and continued
   # bitwise; Ctrl-C cancels the submitted jobs; Snakemake's native --slurm executor.
   add_test(NAME "cluster: wall-time kill is retried and continued bitwise"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_walltime.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-walltime)
   set_tests_properties("cluster: wall-time kill is retried and continued bitwise"
-                       PROPERTIES TIMEOUT 1800 COST 100 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 1800 LABELS slow COST 100 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
   add_test(NAME "cluster: Ctrl-C cancels the submitted jobs"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_cancel.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-cancel)
   set_tests_properties("cluster: Ctrl-C cancels the submitted jobs"
-                       PROPERTIES TIMEOUT 900 COST 30 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 900 LABELS slow COST 30 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
   add_test(NAME "cluster: native --slurm executor gives the local trajectory"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_native.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-native)
   set_tests_properties("cluster: native --slurm executor gives the local trajectory"
-                       PROPERTIES TIMEOUT 900 COST 40 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 900 LABELS slow COST 40 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
 endif()

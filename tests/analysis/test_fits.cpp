@@ -113,7 +113,7 @@ TEST_CASE("analysis: fits recover the parameters of exact synthetic curves and d
 }
 
 TEST_CASE("analysis: D_t and D_r fits on a simulated free Brownian system recover kT dt/(2m) and kT dt_r/(2I)",
-          "[analysis]") {
+          "[analysis][slow]") {
   // A very dilute gas of tiny spheres (zero collisions, asserted), units not 1: kT = 0.65,
   // m = 1.7, a = 8e-4, k = 0.4 (I = k m a^2), dt_t = 1e-3, dt_r with x_r = kT dt_r^2 / I = 0.02.
   // EDBD forms (physics.md s7): MSD = 6 D_t (t - dt_t/3) for t >= dt_t (origins spread over the

@@ -7,7 +7,7 @@
 
 using namespace edbd;
 
-TEST_CASE("compression: reaches freezing and glassy packing fractions without overlaps", "[compression]") {
+TEST_CASE("compression: reaches freezing and glassy packing fractions without overlaps", "[compression][slow]") {
   for (const double target : {0.494, 0.56}) {
     ParticleState s = ParticleState::uniform(500, 0.9, 1.3, 0.4);
     for (uint32_t i = 0; i < s.size(); i += 3) s.radius[i] = 0.8, s.inertia[i] = 0.4 * 1.3 * 0.64;

@@ -168,7 +168,7 @@ TEST_CASE("theory: cooling RK4 fourth-order convergence", "[theory][cooling]") {
   CHECK_THROWS(integrate_cooling(c, T0, 0.2, {1.0, 0.5}, 0.1));
 }
 
-TEST_CASE("theory: cooling ODE coefficients against a Monte Carlo of the collision rule", "[theory][cooling][mc]") {
+TEST_CASE("theory: cooling ODE coefficients against a Monte Carlo of the collision rule", "[theory][cooling][mc][slow]") {
   // Compared quantities (per collision, collision-weighted averages; per unit time by w_E/3):
   //   <dE_tr>_c  (MC) vs ODE  -4 (A T_tr - B T_rot)  == (3/w_E) dT_tr/dt
   //   <dE_rot>_c (MC) vs ODE   4 (B T_tr - C T_rot)  == (3/w_E) dT_rot/dt

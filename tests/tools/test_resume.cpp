@@ -194,7 +194,7 @@ TEST_CASE("resuming (--resume) with another config or seed than the checkpoint i
 }
 
 TEST_CASE("edbd-produce in --stop-after segments gives the uninterrupted trajectory bitwise",
-          "[tools][resume][produce][segments]") {
+          "[tools][resume][produce][segments][slow]") {
   TempDir work("segments-produce");
   const fs::path b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "seg.h5md";
   equilibrated_and_reference(work.path(), b, ref_out);
@@ -227,7 +227,7 @@ TEST_CASE("edbd-produce in --stop-after segments gives the uninterrupted traject
 }
 
 TEST_CASE("edbd-produce --restart continues its own checkpoint and replaces one of another config",
-          "[tools][resume][produce][restart]") {
+          "[tools][resume][produce][restart][slow]") {
   TempDir work("restart-produce");
   const fs::path b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "t.h5md";
   equilibrated_and_reference(work.path(), b, ref_out);

@@ -208,7 +208,7 @@ TEST_CASE("edbd-theory: free particle in the config's units", "[tools][theory]")
   }
 }
 
-TEST_CASE("edbd-theory: homogeneous cooling", "[tools][theory][cooling]") {
+TEST_CASE("edbd-theory: homogeneous cooling", "[tools][theory][cooling][slow]") {
   TempDir work("theory-cool");
   std::string out;
   const Csv c = run_curve(work, "cooling", newtonian_cooling, &out);
