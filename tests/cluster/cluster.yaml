@@ -26,9 +26,9 @@ defaults:
 
 studies:
   long_run:
-    parameters: {produce.observable_interval: 100}  # 400 frames, not 10000 (the bitwise comparison reads them all)
+    parameters: {produce.observable_interval: 750}  # 400 frames, not 300000 (the bitwise comparison reads them all)
     points:
-      - {produce.duration: 10000}
+      - {produce.duration: 300000}
   short_run:
     points:
       - {produce.duration: 200}

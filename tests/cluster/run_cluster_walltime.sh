@@ -14,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 source "$here/cluster_common.sh"
 begin_cluster_test "$root" "$out" || exit
 config=$here/cluster.yaml
-run=long_run/duration-10000/seed-1
+run=long_run/duration-300000/seed-1
 t0=$SECONDS
 
 # The uninterrupted reference, locally, beside the cluster run.
