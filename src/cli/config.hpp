@@ -28,6 +28,7 @@
 // config_validation.cpp (validate), engine_options.cpp (the builders below). Reals are written by
 // format_real (base/number_text.hpp).
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -213,8 +214,15 @@ std::string to_yaml(const Config& config, bool with_comments = false);
 // Cross-key validation (see top of file) plus the single-key ranges; throws ConfigError.
 void validate(const Config& config);
 
+// Which parameters ("section.key") a validation covers: a stage validates only what it reads
+// (cli/stage_parameters.hpp), so a section it ignores may stay at defaults that would clash.
+using ParameterFilter = std::function<bool(std::string_view name)>;
+// validate() restricted to the covered parameters: their single-key ranges, and each cross-key
+// rule whose keys are all covered.
+void validate(const Config& config, const ParameterFilter& covered);
+
 // ---------------------------------------------------------------------------------------------
-// Builders (each calls validate(config))
+// Builders (each validates the parameters it reads)
 // ---------------------------------------------------------------------------------------------
 
 // The production collision rule, checked with edbd::validate(rule) and, for the pair of two

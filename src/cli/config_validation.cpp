@@ -27,7 +27,7 @@ bool is_fcc_count(uint64_t n, uint64_t& cells) {
 }
 
 // dynamics.method and the bd_* keys: each key only where it has an effect.
-void validate_brownian_dynamics(const Config& c, const Config& defaults) {
+void validate_brownian_dynamics(const Config& c, const Config& defaults, const ParameterFilter& covered) {
   const DynamicsConfig& d = c.dynamics;
   const auto unused = [&](const char* key, const std::string& why) {
     const std::string name = std::string("dynamics.") + key;
@@ -48,6 +48,7 @@ void validate_brownian_dynamics(const Config& c, const Config& defaults) {
     for (const char* key : {"bd_exponent", "bd_epsilon_over_kT", "bd_cutoff"})
       unused(key, "with dynamics.bd_potential = pseudo-hard-sphere (Mie 50/49 at kT = 1.5 epsilon, fixed)");
   // Time origins on the time-step grid, so that every origin is a frame time of the trajectory.
+  if (!covered("produce.duration") || !covered("produce.n_origins")) return;
   const double spacing = c.produce.duration / static_cast<double>(c.produce.n_origins);
   const double steps = spacing / d.bd_time_step;
   if (!(steps >= 1.0 - 1e-9) || std::abs(steps - std::round(steps)) > 1e-9 * steps)
@@ -56,19 +57,16 @@ void validate_brownian_dynamics(const Config& c, const Config& defaults) {
                 " (the time origins lie on the time-step grid)");
 }
 
-}  // namespace
+// Whether every key of the section is covered.
+bool covers_section(const ParameterFilter& covered, std::string_view section) {
+  const std::vector<std::string> keys = keys_of(section);
+  return std::all_of(keys.begin(), keys.end(),
+                     [&](const std::string& key) { return covered(std::string(section) + "." + key); });
+}
 
-void validate(const Config& c) {
-  for (const Param& p : registry()) {
-    try {
-      p.check(c);
-    } catch (const ValueError& e) {
-      config_fail(p.info.name + ": " + e.what());
-    }
-  }
+void validate_start(const Config& c) {
   const double phi = c.system.packing_fraction;
   const std::string phi_text = "phi = " + format_real(phi);
-  // Initial state.
   switch (c.init.method) {
     case InitMethod::fcc: {
       uint64_t cells;
@@ -111,8 +109,11 @@ void validate(const Config& c) {
                     " (the compression starts from a random insertion)");
       break;
   }
-  // Collision rule (core/collision_rule_table.hpp): parameters the rule does not read must keep
-  // their defaults, and values the rule cannot take.
+}
+
+// Collision rule (core/collision_rule_table.hpp): parameters the rule does not read must keep
+// their defaults, and values the rule cannot take.
+void validate_rule(const Config& c, const ParameterFilter& covered) {
   const RuleDescription& rule = *find_collision_rule(c.dynamics.rule);  // checked above
   std::vector<std::string> used;
   for (const char* key : rule.keys) used.emplace_back(key);
@@ -133,15 +134,37 @@ void validate(const Config& c) {
   if (rule.check)
     if (const std::string problem = rule.check(c.dynamics); !problem.empty())
       config_fail("dynamics." + problem);
-  validate_brownian_dynamics(c, defaults);
+  validate_brownian_dynamics(c, defaults, covered);
+}
+
+}  // namespace
+
+void validate(const Config& c) {
+  validate(c, [](std::string_view) { return true; });
+}
+
+void validate(const Config& c, const ParameterFilter& covered) {
+  for (const Param& p : registry()) {
+    if (!covered(p.info.name)) continue;
+    try {
+      p.check(c);
+    } catch (const ValueError& e) {
+      config_fail(p.info.name + ": " + e.what());
+    }
+  }
+  if (covered("system.n_particles") && covered("system.packing_fraction") && covers_section(covered, "init"))
+    validate_start(c);
+  if (covers_section(covered, "dynamics")) validate_rule(c, covered);
   // Equilibration and production times.
-  if (c.equilibrate.check_interval > c.equilibrate.max_time)
+  if (covered("equilibrate.check_interval") && covered("equilibrate.max_time") &&
+      c.equilibrate.check_interval > c.equilibrate.max_time)
     config_fail("equilibrate.check_interval = " + format_real(c.equilibrate.check_interval) +
                 " is longer than equilibrate.max_time = " + format_real(c.equilibrate.max_time));
-  if (!(c.produce.min_lag < c.produce.duration))
+  if (covered("produce.min_lag") && covered("produce.duration") && !(c.produce.min_lag < c.produce.duration))
     config_fail("produce.min_lag = " + format_real(c.produce.min_lag) +
                 " must be shorter than produce.duration = " + format_real(c.produce.duration));
-  if (c.produce.observable_interval > c.produce.duration)
+  if (covered("produce.observable_interval") && covered("produce.duration") &&
+      c.produce.observable_interval > c.produce.duration)
     config_fail("produce.observable_interval = " + format_real(c.produce.observable_interval) +
                 " is longer than produce.duration = " + format_real(c.produce.duration));
 }

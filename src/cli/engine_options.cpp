@@ -1,4 +1,6 @@
 // Builders of the engine's option types from a validated config.
+#include <algorithm>
+
 #include "cli/config.hpp"
 #include "core/collision_rule_table.hpp"
 #include "core/mechanics.hpp"
@@ -6,8 +8,19 @@
 
 namespace edbd::cli {
 
+namespace {
+
+// validate() of the parameters of these sections only (a builder checks what it reads).
+void validate_sections(const Config& config, std::vector<std::string_view> sections) {
+  validate(config, [sections](std::string_view name) {
+    return std::find(sections.begin(), sections.end(), name.substr(0, name.find('.'))) != sections.end();
+  });
+}
+
+}  // namespace
+
 CollisionRule collision_rule(const Config& config) {
-  validate(config);
+  validate_sections(config, {"system", "dynamics"});
   const CollisionRule rule = find_collision_rule(config.dynamics.rule)->build(config.dynamics);
   const SystemConfig& s = config.system;
   const double inertia = moment_of_inertia(config);
@@ -39,19 +52,26 @@ SimulationOptions simulation_options(const Config& config) {
 }
 
 SimulationOptions equilibration_options(const Config& config) {
-  SimulationOptions o = simulation_options(config);
-  o.seed = stage_seed(config.run.seed, RunStage::equilibrate);
-  if (config.equilibrate.dynamics == EquilibrationDynamics::newtonian_elastic) {
-    o.rule = SmoothRule{1.0};
-    o.translational_redraw_interval = infinity;
-    o.rotational_redraw_interval = infinity;
-    o.tc_time = 0.0;
+  if (config.equilibrate.dynamics == EquilibrationDynamics::production) {
+    SimulationOptions o = simulation_options(config);
+    o.seed = stage_seed(config.run.seed, RunStage::equilibrate);
+    return o;
   }
+  // Smooth elastic Newtonian dynamics: of the dynamics section only the neighbour skin is read.
+  validate_sections(config, {"system", "equilibrate"});
+  SimulationOptions o;
+  o.rule = SmoothRule{1.0};
+  o.kT = config.system.kT;
+  o.translational_redraw_interval = infinity;
+  o.rotational_redraw_interval = infinity;
+  o.tc_time = 0.0;
+  o.seed = stage_seed(config.run.seed, RunStage::equilibrate);
+  o.neighbour_skin = config.dynamics.neighbour_skin;
   return o;
 }
 
 CompressionOptions compression_options(const Config& config) {
-  validate(config);
+  validate_sections(config, {"system", "init"});
   CompressionOptions o;
   o.collisions_per_particle = config.init.compress_collisions_per_particle;
   o.gap_fraction = config.init.compress_gap_fraction;
@@ -64,7 +84,7 @@ double moment_of_inertia(const Config& config) {
 }
 
 ParticleState make_particles(const Config& config) {
-  validate(config);
+  validate_sections(config, {"system"});
   return ParticleState::uniform(config.system.n_particles, config.system.radius, config.system.mass,
                                 config.system.inertia_factor);
 }

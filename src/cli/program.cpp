@@ -8,6 +8,7 @@
 #include <streambuf>
 
 #include "cli/interrupt.hpp"
+#include "cli/stage_parameters.hpp"
 #include "core/version.hpp"
 
 namespace edbd::cli {
@@ -152,7 +153,7 @@ int run_program(int argc, const char* const* argv, const ProgramSpec& spec, cons
         throw ConfigError("--seed '" + seed_text + "': " + e.what());
       }
     }
-    validate(config);
+    validate(config, stage_filter(spec.name, config));  // a stage checks what it reads
     inv.config = config;
     inv.config_yaml = to_yaml(config);
   } catch (const std::exception& e) {

@@ -4,7 +4,7 @@ add_library(edbd_pipeline STATIC ${EDBD_PIPELINE_SOURCES})
 target_link_libraries(edbd_pipeline PUBLIC edbd_core edbd_bd edbd_theory edbd_io edbd_analysis edbd_cli)
 
 # Layer 4: one short main per stage program.
-foreach(stage init equilibrate produce export analyse theory)
+foreach(stage init equilibrate produce export analyse theory config)
   add_executable(edbd-${stage} ${stage}.cpp)
   target_link_libraries(edbd-${stage} PRIVATE edbd_pipeline)
 endforeach()

@@ -513,10 +513,19 @@ TEST_CASE("cli: simulation options and particles come from the config", "[cli]")
   CHECK(config_error([] { with({"init.compress_gap_fraction=1"}); }) ==
         "--set 'init.compress_gap_fraction=1': init.compress_gap_fraction: value must be in (0, "
         "1), got 1.0");
-  // Builders validate.
+  // Builders validate what they read (and only that: N = 33 clashes with init.method fcc, which
+  // neither the dynamics nor the particles read).
   Config bad = with({"system.n_particles=33"});
-  CHECK_THROWS_AS(simulation_options(bad), ConfigError);
-  CHECK_THROWS_AS(make_particles(bad), ConfigError);
+  CHECK_THROWS_AS(compression_options(bad), ConfigError);
+  CHECK_NOTHROW(simulation_options(bad));
+  CHECK_NOTHROW(make_particles(bad));
+  Config bad_rule = with({"dynamics.rule=smooth"});
+  bad_rule.dynamics.friction = 0.5;  // a parameter the smooth rule ignores
+  CHECK_THROWS_AS(simulation_options(bad_rule), ConfigError);
+  CHECK_NOTHROW(make_particles(bad_rule));
+  Config bad_radius;
+  bad_radius.system.radius = -1.0;
+  CHECK_THROWS_AS(make_particles(bad_radius), ConfigError);
 }
 
 TEST_CASE("cli: cross-checks of run times", "[cli]") {

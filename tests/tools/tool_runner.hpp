@@ -234,8 +234,9 @@ inline bool same_bits(const std::vector<edbd::Quat>& a, const std::vector<edbd::
 }
 
 // Every particle array, the box, the time and all observables bit for bit; the provenance's
-// program, version, config and seed (not the creation time or command line).
-inline void check_same_state(const fs::path& a_path, const fs::path& b_path) {
+// program, version, config (unless same_config is false) and seed (not the creation time or
+// command line).
+inline void check_same_state(const fs::path& a_path, const fs::path& b_path, bool same_config = true) {
   INFO("state files " << a_path << " and " << b_path);
   const edbd::io::StateFile a = edbd::io::read_state_file(a_path);
   const edbd::io::StateFile b = edbd::io::read_state_file(b_path);
@@ -266,13 +267,13 @@ inline void check_same_state(const fs::path& a_path, const fs::path& b_path) {
   }
   CHECK(a.provenance.program == b.provenance.program);
   CHECK(a.provenance.version == b.provenance.version);
-  CHECK(a.provenance.config_yaml == b.provenance.config_yaml);
+  if (same_config) CHECK(a.provenance.config_yaml == b.provenance.config_yaml);
   CHECK(a.provenance.seed == b.provenance.seed);
 }
 
 // Every frame's time, step, box, positions, images, velocities and orientations, the
 // time-independent arrays and every observable series, bit for bit; provenance as above.
-inline void check_same_trajectory(const fs::path& a_path, const fs::path& b_path) {
+inline void check_same_trajectory(const fs::path& a_path, const fs::path& b_path, bool same_config = true) {
   INFO("trajectories " << a_path << " and " << b_path);
   const edbd::io::H5mdReader a(a_path);
   const edbd::io::H5mdReader b(b_path);
@@ -305,7 +306,7 @@ inline void check_same_trajectory(const fs::path& a_path, const fs::path& b_path
   const auto pa = a.provenance(), pb = b.provenance();
   CHECK(pa.program == pb.program);
   CHECK(pa.version == pb.version);
-  CHECK(pa.config_yaml == pb.config_yaml);
+  if (same_config) CHECK(pa.config_yaml == pb.config_yaml);
   CHECK(pa.seed == pb.seed);
 }
 

@@ -1,21 +1,23 @@
 # State points, runs and shared states of the configured studies (no rules here).
 #
 # A point's edbd parameters are defaults < study parameters < its vary combination or explicit
-# point. Every stage gets them as --set options through `params`, so a changed value reruns
-# exactly the jobs whose command changed. Init and equilibration depend only on the system, init
-# and equilibrate sections (and on the dynamics when the equilibration uses the production
-# dynamics): points that agree there share one equilibrated state per seed under
-# results/states/<state>/, so adding a friction value or a production parameter runs only
-# production and analysis for the new branch.
+# point. One edbd-config call checks every point against the programs' parameter registry when
+# the DAG is built and says which parameters each stage reads (src/cli/stage_parameters.cpp);
+# every job gets exactly those as --set options through `params`, so a changed value reruns
+# exactly the jobs that read it. Init and equilibration read the system, init and equilibrate
+# sections (and the dynamics when the equilibration uses the production dynamics): points that
+# agree there share one equilibrated state per seed under results/states/<state>/, so adding a
+# friction value or a production parameter runs only production and analysis for the new branch.
 import glob
 import hashlib
 import itertools
+import json
 import math
 import os
 import shlex
+import subprocess
 import sys
-
-from snakemake.exceptions import WorkflowError
+import tempfile
 
 BIN = config["programs"]
 # Settings that do not change any result (progress lines, checkpoint intervals) are taken from the
@@ -30,10 +32,19 @@ REFERENCE = config.get("reference", "analysis/reference")
 sys.path.insert(0, os.path.join(workflow.basedir, "..", "analysis"))
 import edbd_reference
 
+
+
+def stop(message):
+    """Ends the workflow before any job with one line on the error stream (a raised exception
+    would add Snakemake's traceback through these files to it)."""
+    print(message, file=sys.stderr, flush=True)
+    os._exit(2)
+
+
 try:
     edbd_reference.load_reference(REFERENCE)
 except edbd_reference.ReferenceDataError as error:
-    raise WorkflowError(f"reference data: {error}")
+    stop(f"edbd workflow: error: reference data: {error}")
 
 
 # The code every script job runs (declared, so a changed helper reruns the jobs; the job's shadow
@@ -48,8 +59,8 @@ def program(name):
 
 def format_value(value):
     """A config value as edbd's --set expects it (YAML notation, infinity as .inf)."""
-    if isinstance(value, bool):
-        raise ValueError(f"boolean values are not edbd parameters: {value}")
+    if isinstance(value, bool):  # YAML true/false: no edbd parameter takes one (edbd-config says so)
+        return str(value).lower()
     if isinstance(value, float):
         if math.isinf(value):
             return ".inf" if value > 0 else "-.inf"
@@ -63,19 +74,52 @@ def point_name(values):
     return "_".join(parts) or "base"
 
 
-def state_parameters(parameters):
-    """The parameters the init and equilibrate stages depend on."""
-    prefixes = ("system.", "init.", "equilibrate.")
-    if parameters.get("equilibrate.dynamics", "newtonian-elastic") == "production":
-        prefixes += ("dynamics.",)
-    return {k: v for k, v in sorted(parameters.items()) if k.startswith(prefixes)}
+def covers(patterns, key):
+    """Whether a stage that reads these sections and keys (edbd-config) reads "section.key"."""
+    return key in patterns or key.split(".")[0] in patterns
 
 
-def state_name(parameters):
-    sets = state_parameters(parameters)
+def state_parameters(point):
+    """The parameters the init and equilibrate stages of a point read (the shared state's key)."""
+    reads = point["stages"]["init"] + point["stages"]["equilibrate"]
+    return {k: v for k, v in sorted(point["parameters"].items()) if covers(reads, k)}
+
+
+def state_name(point):
+    sets = state_parameters(point)
     digest = hashlib.sha256(repr(sorted((k, format_value(v)) for k, v in sets.items())).encode()).hexdigest()[:10]
-    phi = format_value(parameters.get("system.packing_fraction", "default"))
+    phi = format_value(point["parameters"].get("system.packing_fraction", "default"))
     return f"phi-{phi}_{digest}"
+
+
+def plan_points(studies):
+    """Checks every point's parameters (defaults < study < point, and the run settings) against the
+    programs' parameter registry before any job runs, with one edbd-config call for the whole
+    config, and adds what the plan says of each point: the parameters each stage reads and the
+    work of each stage (the cost model's inputs). A bad value stops the workflow with one line
+    naming the study, the point, the key and the value."""
+    points = [p for s in studies.values() for p in s["points"].values()]
+    settings = {k: v for k, v in config["defaults"].items() if k in RUN_SETTINGS_KEYS}
+    request = [
+        {
+            "label": p["label"],
+            "parameters": {k: format_value(v) for k, v in {**p["parameters"], **settings}.items()},
+            "origins": p["origins"],
+        }
+        for p in points
+    ]
+    checker = program("config")
+    if not os.path.exists(checker):
+        stop(f"edbd workflow: error: {checker} not found: build the programs first (bash scripts/build.sh)")
+    with tempfile.NamedTemporaryFile("w", suffix=".json", prefix="edbd-points-") as f:
+        json.dump(request, f)
+        f.flush()
+        run = subprocess.run([checker, "--check", f.name], capture_output=True, text=True)
+    if run.returncode != 0:
+        stop(run.stderr.strip() or f"edbd workflow: error: {checker} failed (exit {run.returncode})")
+    for p, planned in zip(points, json.loads(run.stdout)["points"]):
+        p["stages"], p["work"] = planned["stages"], planned["work"]
+        p["state"] = state_name(p)
 
 
 def build_studies():
@@ -84,8 +128,10 @@ def build_studies():
         local = [k for k in RUN_SETTINGS_KEYS if k in spec.get("parameters", {})]
         local += [k for p in spec.get("points", []) for k in RUN_SETTINGS_KEYS if k in p]
         if local:
-            raise ValueError(f"config: study {study}: {local[0]} belongs in defaults (one run settings file)")
+            stop(f"edbd workflow: error: study {study}: {local[0]} belongs in defaults (one run settings file)")
         base = {**config["defaults"], **spec.get("parameters", {})}
+        origins = {k: "defaults" for k in config["defaults"]}
+        origins.update({k: f"studies.{study}.parameters" for k in spec.get("parameters", {})})
         variations = []
         keys = list(spec.get("vary", {}))
         if keys:
@@ -98,20 +144,21 @@ def build_studies():
              if len({point_name(dict(list(p.items())[:w])) for p in explicit}) == len(explicit)),
             None,
         )
-        named = [(point_name(v), v) for v in variations]
-        named += [(point_name(dict(list(p.items())[:width]) if width else p), p) for p in explicit]
+        named = [(point_name(v), v, "vary") for v in variations]
+        named += [(point_name(dict(list(p.items())[:width]) if width else p), p, "points") for p in explicit]
         if not named:
-            named = [("base", {})]
+            named = [("base", {}, "")]
         points = {}
-        for name, values in named:
+        for name, values, source in named:
             if name in points:
-                raise ValueError(f"config: study {study}: two points are both named {name}")
+                stop(f"edbd workflow: error: study {study}: two points are both named {name}")
             parameters = {k: v for k, v in {**base, **values}.items() if k not in RUN_SETTINGS_KEYS}
             points[name] = {
                 "name": name,
+                "label": f"study {study}, point {name}",
                 "values": values,
                 "parameters": parameters,
-                "state": state_name(parameters),
+                "origins": {**origins, **{k: f"studies.{study}.{source}" for k in values}},
                 "dir": f"{RESULTS}/{study}/{name}",
             }
         studies[study] = {
@@ -123,10 +170,11 @@ def build_studies():
 
 
 STUDIES = build_studies()
+plan_points(STUDIES)
 STATES = {}
 for _study in STUDIES.values():
     for _point in _study["points"].values():
-        STATES.setdefault(_point["state"], state_parameters(_point["parameters"]))
+        STATES.setdefault(_point["state"], {"parameters": state_parameters(_point), "stages": _point["stages"]})
 
 
 def seeds(study):
@@ -155,31 +203,21 @@ def write_run_settings():
 
 write_run_settings()
 
-# The config sections each program's results depend on (init and equilibrate: state_parameters).
-STAGE_SECTIONS = {
-    "produce": ("system.", "dynamics.", "produce.", "run."),
-    "analyse": ("system.", "dynamics.", "produce.", "analyse.", "run."),
-    "theory": ("system.", "dynamics.", "produce.", "analyse.", "run."),
-}
-
-
-def as_sets(parameters, sections=None):
-    """The --set options of these parameters (only the given sections), the run settings file first."""
-    chosen = {
-        k: v
-        for k, v in sorted(parameters.items())
-        if sections is None or k.startswith(sections)
-    }
+def as_sets(parameters, reads=None):
+    """The --set options of these parameters (only those the stage reads), the run settings file first."""
+    chosen = {k: v for k, v in sorted(parameters.items()) if reads is None or covers(reads, k)}
     sets = " ".join(shlex.quote(f"--set={k}={format_value(v)}") for k, v in chosen.items())
     return f"--config {shlex.quote(RUN_SETTINGS)} {sets}"
 
 
-def state_sets(wildcards):
-    return as_sets(STATES[wildcards.state])
+def state_sets(stage):
+    """The --set options of a shared state's job of this stage (init or equilibrate)."""
+    return lambda wildcards: as_sets(STATES[wildcards.state]["parameters"], STATES[wildcards.state]["stages"][stage])
 
 
 def stage_sets(stage):
-    return lambda wildcards: as_sets(point(wildcards)["parameters"], STAGE_SECTIONS[stage])
+    """The --set options of a point's job of this stage: the parameters the stage reads."""
+    return lambda wildcards: as_sets(point(wildcards)["parameters"], point(wildcards)["stages"][stage])
 
 
 def trajectories(study, name):
@@ -217,13 +255,8 @@ SEGMENTS = config["segments"]
 
 
 def production_duration(wildcards):
-    parameters = point(wildcards)["parameters"]
-    if "produce.duration" not in parameters:
-        raise ValueError(
-            f"config: segments = {SEGMENTS} needs produce.duration in study {wildcards.study} "
-            "(the segment ends are fractions of it)"
-        )
-    return float(parameters["produce.duration"])
+    """The point's effective production duration (edbd-config: its value or the default)."""
+    return point(wildcards)["work"]["produce_duration"]
 
 
 def start_state(wildcards):
@@ -263,9 +296,12 @@ def figure_outputs(name):
 
 
 def logged(command):
-    """A job's shell command with both streams in its log; a failure also prints the log's last
-    line (the program's one-line error) with the log's name."""
-    return f'{command} > {{log}} 2>&1 || {{{{ status=$?; echo "$(tail -n 1 {{log}}) (log: {{log}})" >&2; exit $status; }}}}'
+    """A job's shell command with both streams in its log, and as the log's last line the job's
+    wall and CPU time (bash's time; the cost model is calibrated on these lines). A failure also
+    prints the program's one-line error (the line before it) with the log's name."""
+    timing = "TIMEFORMAT='edbd workflow: job wall %3R s, cpu %3U s user + %3S s system'"
+    error = 'echo "$(tail -n 2 {log} | head -n 1) (log: {log})" >&2'
+    return f"{timing}; {{{{ time {command} > {{log}} 2>&1; }}}} 2>> {{log}} || {{{{ status=$?; {error}; exit $status; }}}}"
 
 
 wildcard_constraints:

@@ -10,7 +10,7 @@ rule init:
     output:
         f"{RESULTS}/states/{{state}}/seed-{{seed}}/init.h5",
     params:
-        sets=state_sets,
+        sets=state_sets("init"),
     log:
         f"{RESULTS}/logs/states/{{state}}/seed-{{seed}}/init.log",
     benchmark:
@@ -28,7 +28,7 @@ rule equilibrate:
     output:
         f"{RESULTS}/states/{{state}}/seed-{{seed}}/equilibrated.h5",
     params:
-        sets=state_sets,
+        sets=state_sets("equilibrate"),
     log:
         f"{RESULTS}/logs/states/{{state}}/seed-{{seed}}/equilibrate.log",
     benchmark:
