@@ -41,6 +41,17 @@ double event_rate(const cli::Config& c) {
   return rate;
 }
 
+// Integral of the Carnahan-Starling contact value g(phi) = (1 - phi/2)/(1 - phi)^3 from phi0 to
+// phi (antiderivative 1/(4 u^2) + 1/(2 u), u = 1 - phi): the compression's shrink steps close the
+// closest gap, which shrinks as contacts grow, so its work grows with this integral.
+double contact_value_integral(double phi0, double phi) {
+  const auto antiderivative = [](double x) {
+    const double u = 1.0 - x;
+    return 1.0 / (4.0 * u * u) + 1.0 / (2.0 * u);
+  };
+  return antiderivative(phi) - antiderivative(phi0);
+}
+
 }  // namespace
 
 std::vector<PointParameters> read_points(const std::string& path) {
@@ -108,6 +119,10 @@ StageWork stage_work(const cli::Config& c) {
   const double n = static_cast<double>(c.system.n_particles);
   const double sigma = 2.0 * c.system.radius;
   w.init_particles = n;
+  if (c.init.method == cli::InitMethod::compress) {
+    const double start = std::min(c.system.packing_fraction, c.init.compress_initial_packing_fraction);
+    w.init_compression = n * contact_value_integral(start, c.system.packing_fraction);
+  }
   // Equilibration: Newtonian elastic (or the production dynamics) until the MSD criterion.
   const cli::EquilibrateConfig& eq = c.equilibrate;
   const double d_enskog =
@@ -143,6 +158,7 @@ void write_plans_json(std::ostream& out, const std::vector<PointPlan>& plans) {
     const StageWork& w = p.work;
     out << "}, \"work\": {\"produce_duration\": " << json_number(w.produce_duration)
         << ", \"init_particles\": " << json_number(w.init_particles)
+        << ", \"init_compression\": " << json_number(w.init_compression)
         << ", \"equilibrate_time\": " << json_number(w.equilibrate_time)
         << ", \"equilibrate_events\": " << json_number(w.equilibrate_events)
         << ", \"produce_events\": " << json_number(w.produce_events)

@@ -7,7 +7,10 @@
 #      stops `snakemake -n` before any job with one line naming the study, the point, the key
 #      and the value (edbd-config checks every point against the programs' registry);
 #   4. each job gets the parameters its stage reads (edbd-config --stages): a configured
-#      equilibrate.q6_cutoff_sigma reaches the analyses, and no other stage reads analyse.*.
+#      equilibrate.q6_cutoff_sigma reaches the analyses, and no other stage reads analyse.*;
+#   5. the cost model (workflow/cost_model.yaml) is within a factor 2 of every recorded job of the
+#      quick config (workflow/cost_measurements.csv: CPU time of the job's log), and every shell
+#      job of a dry run carries its estimate.
 # Usage: run_workflow_checks.sh <project root> <folder of the edbd programs> <output folder>
 set -euo pipefail
 root=$1 programs=$2 out=$3
@@ -99,3 +102,11 @@ analyses=$(grep -c -- 'edbd-analyse --config .*--set=equilibrate.q6_cutoff_sigma
 others=$({ grep -E 'edbd-(init|produce|theory) .*--set=equilibrate\.|edbd-(init|equilibrate|produce) .*--set=analyse\.' "$out/q6.log" || true; } | wc -l)
 [ "$others" = 0 ] || fail "$others jobs get parameters their stage does not read"
 echo "workflow checks: equilibrate.q6_cutoff_sigma reaches all $analyses analyses; no stage gets a section it does not read"
+
+# 5. The cost model against the recorded jobs, and every shell job's estimate in a dry run.
+/usr/bin/python3 workflow/scripts/calibrate_cost.py check workflow/cost_measurements.csv workflow/cost_model.yaml quick \
+  || fail "the cost model is off by more than a factor 2 for a recorded job"
+shell_jobs=$(grep -cE '^(rule|localrule) (init|equilibrate|produce|produce_segment|analyse|theory_point|theory_global):' "$out/q6.log" || true)
+estimated=$(grep -c 'edbd workflow: job work {' "$out/q6.log" || true)
+[ "$shell_jobs" -gt 0 ] && [ "$estimated" = "$shell_jobs" ] || fail "$estimated cost estimates for $shell_jobs shell jobs"
+echo "workflow checks: all $shell_jobs shell jobs of the dry run carry a cost estimate: $(/usr/bin/python3 workflow/scripts/calibrate_cost.py estimate "$out/q6.log" | tail -1)"

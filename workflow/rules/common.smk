@@ -32,6 +32,8 @@ REFERENCE = config.get("reference", "analysis/reference")
 sys.path.insert(0, os.path.join(workflow.basedir, "..", "analysis"))
 import edbd_reference
 
+sys.path.insert(0, os.path.join(workflow.basedir, "scripts"))
+import edbd_cost
 
 
 def stop(message):
@@ -174,7 +176,9 @@ plan_points(STUDIES)
 STATES = {}
 for _study in STUDIES.values():
     for _point in _study["points"].values():
-        STATES.setdefault(_point["state"], {"parameters": state_parameters(_point), "stages": _point["stages"]})
+        STATES.setdefault(
+            _point["state"], {"parameters": state_parameters(_point), "stages": _point["stages"], "work": _point["work"]}
+        )
 
 
 def seeds(study):
@@ -295,13 +299,50 @@ def figure_outputs(name):
     return [f"{RESULTS}/figures/{name}.{ext}" for ext in ("png", "pdf", "txt")]
 
 
+# The cost model: each job's runtime (minutes) and mem_mb from the work of its point
+# (workflow/cost_model.yaml, calibrated on measured job logs by workflow/scripts/calibrate_cost.py).
+COST_MODEL = edbd_cost.load(os.path.join(workflow.basedir, "cost_model.yaml"))
+
+
+def job_cost(wildcards, stage):
+    """(model key, work) of a job of a stage: init, equilibrate, produce (one segment), analyse, theory."""
+    if stage in ("init", "equilibrate"):
+        return stage, edbd_cost.features(stage, STATES[wildcards.state]["work"])
+    if stage == "theory":
+        return f"theory:{wildcards.curve}", {}
+    p = point(wildcards)
+    return stage, edbd_cost.features(stage, p["work"], ensemble=len(seeds(wildcards.study)), fraction=1.0 / SEGMENTS)
+
+
+def cost_runtime(stage):
+    return lambda wildcards, attempt: edbd_cost.resources(COST_MODEL, *job_cost(wildcards, stage), attempt)[0]
+
+
+def cost_mem_mb(stage):
+    return lambda wildcards: edbd_cost.resources(COST_MODEL, *job_cost(wildcards, stage))[1]
+
+
+def job_work(stage):
+    """The first line of a job's log: the work the cost model uses and its estimate (calibrate_cost.py)."""
+
+    def line(wildcards):
+        key, work = job_cost(wildcards, stage)
+        seconds, mb = edbd_cost.estimate(COST_MODEL, key, work)
+        record = {"key": key, **work, "estimate_s": round(seconds, 3), "estimate_mb": round(mb, 1)}
+        return shlex.quote(f"edbd workflow: job work {json.dumps(record)}")
+
+    return line
+
+
 def logged(command):
-    """A job's shell command with both streams in its log, and as the log's last line the job's
-    wall and CPU time (bash's time; the cost model is calibrated on these lines). A failure also
-    prints the program's one-line error (the line before it) with the log's name."""
+    """A job's shell command with both streams in its log, which starts with the job's work and
+    cost estimate (params.work) and ends with the job's wall and CPU time (bash's time; the cost
+    model is calibrated on these lines). A failure also prints the program's one-line error (the
+    line before the time) with the log's name."""
     timing = "TIMEFORMAT='edbd workflow: job wall %3R s, cpu %3U s user + %3S s system'"
     error = 'echo "$(tail -n 2 {log} | head -n 1) (log: {log})" >&2'
-    return f"{timing}; {{{{ time {command} > {{log}} 2>&1; }}}} 2>> {{log}} || {{{{ status=$?; {error}; exit $status; }}}}"
+    run = f"{{{{ time {command} >> {{log}} 2>&1; }}}} 2>> {{log}}"
+    return f"{timing}; echo {{params.work}} > {{log}}; {run} || {{{{ status=$?; {error}; exit $status; }}}}"
 
 
 wildcard_constraints:

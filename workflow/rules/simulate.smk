@@ -10,13 +10,15 @@ rule init:
     output:
         f"{RESULTS}/states/{{state}}/seed-{{seed}}/init.h5",
     params:
+        work=job_work("init"),
         sets=state_sets("init"),
     log:
         f"{RESULTS}/logs/states/{{state}}/seed-{{seed}}/init.log",
     benchmark:
         f"{RESULTS}/benchmarks/states/{{state}}/seed-{{seed}}/init.tsv",
     resources:
-        runtime=30,
+        runtime=cost_runtime("init"),
+        mem_mb=cost_mem_mb("init"),
     shell:
         logged("{input.prog} {params.sets} --seed {wildcards.seed} --output {output}")
 
@@ -28,13 +30,15 @@ rule equilibrate:
     output:
         f"{RESULTS}/states/{{state}}/seed-{{seed}}/equilibrated.h5",
     params:
+        work=job_work("equilibrate"),
         sets=state_sets("equilibrate"),
     log:
         f"{RESULTS}/logs/states/{{state}}/seed-{{seed}}/equilibrate.log",
     benchmark:
         f"{RESULTS}/benchmarks/states/{{state}}/seed-{{seed}}/equilibrate.tsv",
     resources:
-        runtime=120,
+        runtime=cost_runtime("equilibrate"),
+        mem_mb=cost_mem_mb("equilibrate"),
     shell:
         logged("{input.prog} {params.sets} --seed {wildcards.seed} --input {input.state} --output {output}")
 
@@ -51,6 +55,7 @@ rule produce_segment:
     wildcard_constraints:
         k="[0-9]+",
     params:
+        work=job_work("produce"),
         sets=stage_sets("produce"),
         trajectory=lambda wc: f"{RESULTS}/{wc.study}/{wc.point}/seed-{wc.seed}/trajectory.h5md",
         # A retry (--restart-times) of segment 1 continues its own checkpoint; later segments
@@ -62,7 +67,8 @@ rule produce_segment:
     benchmark:
         f"{RESULTS}/benchmarks/{{study}}/{{point}}/seed-{{seed}}/produce-{{k}}.tsv",
     resources:
-        runtime=240,
+        runtime=cost_runtime("produce"),
+        mem_mb=cost_mem_mb("produce"),
     shell:
         logged("{input.prog} {params.sets} --seed {wildcards.seed} --input {input.start} "
         "--output {params.trajectory} {params.resume} --stop-after {params.stop}")
@@ -76,6 +82,7 @@ rule produce:
     output:
         f"{RESULTS}/{{study}}/{{point}}/seed-{{seed}}/trajectory.h5md",
     params:
+        work=job_work("produce"),
         sets=stage_sets("produce"),
         resume="--resume" if SEGMENTS > 1 else "--restart",
     log:
@@ -83,7 +90,8 @@ rule produce:
     benchmark:
         f"{RESULTS}/benchmarks/{{study}}/{{point}}/seed-{{seed}}/produce-{SEGMENTS}.tsv",
     resources:
-        runtime=240,
+        runtime=cost_runtime("produce"),
+        mem_mb=cost_mem_mb("produce"),
     shell:
         logged("{input.prog} {params.sets} --seed {wildcards.seed} --input {input.start} "
         "--output {output} {params.resume}")
@@ -97,6 +105,7 @@ rule analyse:
         h5=f"{RESULTS}/{{study}}/{{point}}/analysis.h5",
         tables=multiext(f"{RESULTS}/{{study}}/{{point}}/analysis", *[f".{t}.csv" for t in ANALYSIS_TABLES]),
     params:
+        work=job_work("analyse"),
         sets=stage_sets("analyse"),
         seed=config["seed"],
     log:
@@ -104,7 +113,8 @@ rule analyse:
     benchmark:
         f"{RESULTS}/benchmarks/{{study}}/{{point}}/analyse.tsv",
     resources:
-        runtime=30,
+        runtime=cost_runtime("analyse"),
+        mem_mb=cost_mem_mb("analyse"),
     shell:
         logged("{input.prog} {params.sets} --seed {params.seed} --input {input.trajectories} "
         "--output {output.h5}")
@@ -117,13 +127,15 @@ rule theory_point:
     output:
         f"{RESULTS}/{{study}}/{{point}}/theory/{{curve}}.csv",
     params:
+        work=job_work("theory"),
         sets=stage_sets("theory"),
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/{{study}}/{{point}}/theory-{{curve}}.tsv",
     resources:
-        runtime=5,
+        runtime=cost_runtime("theory"),
+        mem_mb=cost_mem_mb("theory"),
     shell:
         logged("{input.prog} --curve {wildcards.curve} {params.sets} --output {output}")
 
@@ -133,12 +145,15 @@ rule theory_global:
         prog=program("theory"),
     output:
         f"{RESULTS}/theory/{{curve}}.csv",
+    params:
+        work=job_work("theory"),
     log:
         f"{RESULTS}/logs/theory/{{curve}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/theory/{{curve}}.tsv",
     resources:
-        runtime=5,
+        runtime=cost_runtime("theory"),
+        mem_mb=cost_mem_mb("theory"),
     shell:
         logged("{input.prog} --curve {wildcards.curve} --output {output}")
 

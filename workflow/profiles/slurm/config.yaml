@@ -6,8 +6,10 @@
 #   snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml
 #
 # EDBD_SBATCH comes last on the sbatch line, so a site option there wins over the profile's own.
-# Per-rule wall time (minutes) and memory (MB) come from each rule's `resources` and the
-# set-resources below; production runs longer than one job's wall-time limit are split with
+# Each job's wall time (minutes) and memory (MB) come from its rule's `resources`: the workflow's
+# cost model (workflow/cost_model.yaml: N, duration, dynamics, time steps, packing fraction), twice
+# the estimate, at least 10 minutes (times the attempt on a retry); script jobs get the
+# default-resources. Production runs longer than one job's wall-time limit are split with
 # `segments:` in the config (each segment resumes from the checkpoint of the one before), and a
 # job killed at its limit is resubmitted (restart-times) and continues from its checkpoint.
 cluster: >-
@@ -35,12 +37,6 @@ scheduler: greedy
 default-resources:
   - runtime=30
   - mem_mb=2000
-set-resources:
-  - equilibrate:runtime=480
-  - produce:runtime=720
-  - produce_segment:runtime=720
-  - analyse:runtime=60
-  - analyse:mem_mb=16000
 # Job groups: short jobs run together in one cluster job, one after another (up to `cores` at a
 # time) inside its allocation. `cores` is the widest a group may be (Snakemake sums the CPUs and
 # memory of the jobs it runs side by side, and adds the wall times of the layers); 2 fits every
