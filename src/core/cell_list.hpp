@@ -84,21 +84,9 @@ class CellList {
   // image offset to add to j's folded position to place it next to cell c.
   template <class F>
   void for_each_neighbour(uint32_t c, F&& f) const {
-    const auto [cx, cy, cz] = coords(c);
-    int x[3], y[3], z[3];
-    double sx[3], sy[3], sz[3];
-    wrapped_range(cx, x, sx);
-    wrapped_range(cy, y, sy);
-    wrapped_range(cz, z, sz);
-    for (int kz = 0; kz < 3; ++kz)
-      for (int ky = 0; ky < 3; ++ky) {
-        const int row = (z[kz] * per_side_ + y[ky]) * per_side_;
-        for (int kx = 0; kx < 3; ++kx) {
-          const Vec3 shift(sx[kx], sy[ky], sz[kz]);
-          for (int32_t j = head_[row + x[kx]]; j != empty; j = next_[j])
-            f(static_cast<uint32_t>(j), shift);
-        }
-      }
+    for_each_neighbour_cell(c, [&](int32_t first, const Vec3& shift) {
+      for (int32_t j = first; j != empty; j = next_[j]) f(static_cast<uint32_t>(j), shift);
+    });
   }
 
   // Calls f(first, shift) for each of the 27 cells around cell c: first is the cell's first

@@ -41,17 +41,6 @@ double event_rate(const cli::Config& c) {
   return rate;
 }
 
-// Integral of the Carnahan-Starling contact value g(phi) = (1 - phi/2)/(1 - phi)^3 from phi0 to
-// phi (antiderivative 1/(4 u^2) + 1/(2 u), u = 1 - phi): the compression's shrink steps close the
-// closest gap, which shrinks as contacts grow, so its work grows with this integral.
-double contact_value_integral(double phi0, double phi) {
-  const auto antiderivative = [](double x) {
-    const double u = 1.0 - x;
-    return 1.0 / (4.0 * u * u) + 1.0 / (2.0 * u);
-  };
-  return antiderivative(phi) - antiderivative(phi0);
-}
-
 }  // namespace
 
 std::vector<PointParameters> read_points(const std::string& path) {
@@ -121,7 +110,9 @@ StageWork stage_work(const cli::Config& c) {
   w.init_particles = n;
   if (c.init.method == cli::InitMethod::compress) {
     const double start = std::min(c.system.packing_fraction, c.init.compress_initial_packing_fraction);
-    w.init_compression = n * contact_value_integral(start, c.system.packing_fraction);
+    // The shrink steps close the closest gap, which shrinks as contacts grow: the work grows
+    // with the integral of the contact value over the compression.
+    w.init_compression = n * theory::cs_contact_value_integral(start, c.system.packing_fraction);
   }
   // Equilibration: Newtonian elastic (or the production dynamics) until the MSD criterion.
   const cli::EquilibrateConfig& eq = c.equilibrate;

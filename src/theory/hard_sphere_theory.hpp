@@ -83,6 +83,18 @@ inline double cs_contact_value(double phi) {
   return (1.0 - 0.5 * phi) / (om * om * om);
 }
 
+// Integral of cs_contact_value from phi0 to phi: with u = 1 - phi the antiderivative is
+// 1/(4 u^2) + 1/(2 u) (by hand: (1 - phi/2)/u^3 = 1/(2 u^3) + 1/(2 u^2)).
+inline double cs_contact_value_integral(double phi0, double phi) {
+  detail::require_phi(phi0);
+  detail::require_phi(phi);
+  const auto antiderivative = [](double x) {
+    const double u = 1.0 - x;
+    return 1.0 / (4.0 * u * u) + 1.0 / (2.0 * u);
+  };
+  return antiderivative(phi) - antiderivative(phi0);
+}
+
 // Carnahan-Starling S(0) = kT (dn/dP)_T = (1-phi)^4/(1 + 4phi + 4phi^2 - 4phi^3 + phi^4),
 // i.e. 1/(d(n Z)/dn) of the CS Z above (derivative done by hand; used by Verlet-Weis).
 inline double cs_structure_factor_zero(double phi) {

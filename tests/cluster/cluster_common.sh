@@ -51,3 +51,15 @@ stop_cluster() {
 profile_snakemake() {
   CI=true snakemake --profile workflow/profiles/slurm --max-jobs-per-second 20 "$@"
 }
+
+# start_local_reference CONFIG PROGRAMS OUT RUN: the uninterrupted local run of RUN (a results
+# path below OUT/local) in the background, its log OUT/local.log; wait_local_reference waits.
+start_local_reference() {
+  snakemake -j1 "$3/local/$4/trajectory.h5md" --configfile "$1" --config "results=$3/local" "programs=$2" \
+    > "$3/local.log" 2>&1 &
+  LOCAL_REFERENCE_PID=$!
+  LOCAL_REFERENCE_LOG=$3/local.log
+}
+wait_local_reference() {
+  wait "$LOCAL_REFERENCE_PID" || { tail -20 "$LOCAL_REFERENCE_LOG" >&2; fail "the local reference run failed"; }
+}

@@ -13,15 +13,13 @@ config=$here/cluster.yaml
 run=short_run/duration-200/seed-1
 t0=$SECONDS
 
-snakemake -j1 "$out/local/$run/trajectory.h5md" --configfile $config --config "results=$out/local" "programs=$programs" \
-  > "$out/local.log" 2>&1 &
-reference=$!
+start_local_reference "$config" "$programs" "$out" "$run"
 # The executor guesses the account with `sacct -u $USER` (warns without accounting) and needs USER.
 USER=${USER:-$(id -un)} CI=true snakemake "$out/cluster/$run/trajectory.h5md" --slurm -j 20 --configfile $config \
   --config "results=$out/cluster" "programs=$programs" --default-resources slurm_partition=test mem_mb=2000 \
   > "$out/native.log" 2>&1 \
   || { tail -40 "$out/native.log" >&2; fail "the native --slurm executor failed"; }
-wait $reference || { tail -20 "$out/local.log" >&2; fail "the local reference run failed"; }
+wait_local_reference
 submitted=$(grep -c "has been submitted with SLURM jobid" "$out/native.log")
 completed=$(scontrol --oneliner show jobs | grep -c "JobState=COMPLETED")
 [ "$submitted" -eq 3 ] && [ "$completed" -eq 3 ] || fail "expected 3 completed SLURM jobs, $submitted submitted, $completed completed"

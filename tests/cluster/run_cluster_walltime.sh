@@ -18,9 +18,7 @@ run=long_run/duration-300000/seed-1
 t0=$SECONDS
 
 # The uninterrupted reference, locally, beside the cluster run.
-snakemake -j1 "$out/local/$run/trajectory.h5md" --configfile $config --config "results=$out/local" "programs=$programs" \
-  > "$out/local.log" 2>&1 &
-reference=$!
+start_local_reference "$config" "$programs" "$out" "$run"
 
 EDBD_SBATCH="" profile_snakemake "$out/cluster/$run/trajectory.h5md" --configfile $config \
   --config "results=$out/cluster" "programs=$programs" > "$out/cluster-run.log" 2>&1 &
@@ -39,7 +37,7 @@ scontrol update JobId="$job" TimeLimit=0 || fail "scontrol cannot shorten the li
 echo "cluster test: production job $job runs; its wall-time limit is now shorter than its run"
 
 wait $workflow || { tail -40 "$out/cluster-run.log" >&2; fail "the workflow failed after the wall-time kill"; }
-wait $reference || { tail -20 "$out/local.log" >&2; fail "the local reference run failed"; }
+wait_local_reference
 
 state=$(scontrol --oneliner show job "$job" | grep -o 'JobState=[A-Z_]*')
 [ "$state" = JobState=TIMEOUT ] || fail "job $job ended with $state, not TIMEOUT"

@@ -75,6 +75,21 @@ TEST_CASE("theory: Carnahan-Starling identities", "[theory][hs]") {
   CHECK_THROWS(cs_contact_value(1.0));
 }
 
+TEST_CASE("theory: integral of the Carnahan-Starling contact value", "[theory][hs]") {
+  // Against composite Simpson quadrature of cs_contact_value with 2000 intervals: the error
+  // h^4 (b - a) max|g''''| / 180 is about 1e-13 of the integral on [0.05, 0.6].
+  const double a = 0.05, b = 0.6;
+  const int n = 2000;
+  const double h = (b - a) / n;
+  double simpson = cs_contact_value(a) + cs_contact_value(b);
+  for (int k = 1; k < n; ++k) simpson += (k % 2 ? 4.0 : 2.0) * cs_contact_value(a + k * h);
+  simpson *= h / 3.0;
+  CHECK(cs_contact_value_integral(a, b) == Approx(simpson).epsilon(1e-11));
+  CHECK(cs_contact_value_integral(0.3, 0.3) == 0.0);
+  CHECK(cs_contact_value_integral(0.2, 0.4) == Approx(-cs_contact_value_integral(0.4, 0.2)).epsilon(1e-15));
+  CHECK_THROWS(cs_contact_value_integral(0.0, 0.3));
+}
+
 TEST_CASE("theory: Percus-Yevick equation-of-state routes and S(0)", "[theory][hs][py]") {
   for (double phi = 0.02; phi < 0.6; phi += 0.02) {
     // virial route: Z_v = 1 + 4 phi g_PY(sigma+)   (algebraic identity, rounding only)

@@ -8,12 +8,10 @@ set -euo pipefail
 root=$1 programs=$2 out=$3
 shift 3
 figures=${*:-fig4_07_newtonian_energies fig4_10_newtonian_temperature_ratio}
+TEST_NAME="single figures"
+source "$(dirname "$0")/workflow_common.sh"
 cd "$root"
-rm -rf "$out"
-mkdir -p "$out"
-out=$(realpath --relative-to=. "$out")  # shadow directories need results inside the project
-case $out in ../*) out=$(realpath "$out"); echo "single figures: results outside the project ($out): no shadow directories" ;; esac
-fail() { echo "single figures: $*" >&2; exit 1; }
+out=$(results_folder "$out")
 for f in $figures; do
   results="$out/$f"
   start=$SECONDS

@@ -7,15 +7,11 @@
 # Usage: run_tiny_workflow.sh <project root> <folder of the edbd programs> <output folder>
 set -euo pipefail
 root=$1 programs=$2 out=$3
+TEST_NAME="workflow test"
+source "$(dirname "$0")/workflow_common.sh"
 cd "$root"
-rm -rf "$out"
-mkdir -p "$out"
-# The script jobs run in a minimal shadow directory holding only their declared inputs; Snakemake
-# shadows only paths relative to the project, so the results folder is given relative to it.
-out=$(realpath --relative-to=. "$out")
-case $out in ../*) out=$(realpath "$out"); echo "workflow test: results outside the project ($out): no shadow directories" ;; esac
+out=$(results_folder "$out")
 run() { snakemake -j2 --configfile config/tiny.yaml --config "results=$out" "programs=$programs" "$@"; }
-fail() { echo "workflow test: $*" >&2; exit 1; }
 
 run --quiet > "$out/first-run.log" 2>&1 || { tail -40 "$out/first-run.log" >&2; fail "the tiny workflow failed"; }
 

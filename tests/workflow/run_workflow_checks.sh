@@ -14,12 +14,10 @@
 # Usage: run_workflow_checks.sh <project root> <folder of the edbd programs> <output folder>
 set -euo pipefail
 root=$1 programs=$2 out=$3
+TEST_NAME="workflow checks"
+source "$(dirname "$0")/workflow_common.sh"
 cd "$root"
-rm -rf "$out"
-mkdir -p "$out"
-out=$(realpath --relative-to=. "$out")
-case $out in ../*) out=$(realpath "$out") ;; esac
-fail() { echo "workflow checks: $*" >&2; exit 1; }
+out=$(results_folder "$out")
 tiny() { snakemake --configfile config/tiny.yaml --config "results=$out" "programs=$programs" "$@"; }
 # A copy of config/tiny.yaml with changes: edit FILE PLACE KEY=VALUE..., PLACE is defaults,
 # <study> (its parameters) or <study>.vary (VALUE appended to the key's list).
