@@ -1,5 +1,5 @@
 # Lange, Caballero, Puertas, Fuchs 2009: Brownian hard spheres without hydrodynamic interactions.
-# Parameters copied from /work/shared/reference/README.md section 1; schema: SCHEMA.md.
+# Parameters copied from docs/references.md section 1; schema: SCHEMA.md.
 schema_version: 1
 source:
   key: "Lange et al. 2009"
@@ -20,35 +20,35 @@ scalars:
     uncertainty: null
     units: "count"
     conditions: {}
-    how_obtained: "system parameter of the paper, as quoted in /work/shared/reference/README.md sec. 1"
+    how_obtained: "system parameter of the paper, as quoted in docs/references.md sec. 1"
   - id: radius
     quantity: radius
     value: 0.5
     uncertainty: null
     units: "length, sigma = 1"
     conditions: {}
-    how_obtained: "system parameter of the paper (sigma = 1), as quoted in /work/shared/reference/README.md sec. 1"
+    how_obtained: "system parameter of the paper (sigma = 1), as quoted in docs/references.md sec. 1"
   - id: sigma
     quantity: sigma
     value: 1.0
     uncertainty: null
     units: "length (the unit of length)"
     conditions: {}
-    how_obtained: "system parameter of the paper, as quoted in /work/shared/reference/README.md sec. 1"
+    how_obtained: "system parameter of the paper, as quoted in docs/references.md sec. 1"
   - id: dt_t
     quantity: dt_t
     value: 0.01
     uncertainty: null
     units: "time (paper's simulation units)"
     conditions: {}
-    how_obtained: "Brownian time step of the paper, as quoted in /work/shared/reference/README.md sec. 1"
+    how_obtained: "Brownian time step of the paper, as quoted in docs/references.md sec. 1"
 
 notes:
   - id: phi_range
     kind: note
     quantity: packing_fraction
     text: "Packing fractions up to the freezing point (phi_f = 0.494 for monodisperse hard spheres)."
-    how_obtained: "system description of the paper, as quoted in /work/shared/reference/README.md sec. 1"
+    how_obtained: "system description of the paper, as quoted in docs/references.md sec. 1"
 
 # What the paper's figures show (no data here; see curves below).
 figures:

@@ -1,5 +1,5 @@
 # Schuetter, Roller, Kick, Meijer, Zumbusch 2017: confocal tracking of PMMA hard-sphere colloids.
-# Parameters copied from /work/shared/reference/README.md section 1 (as quoted in the thesis);
+# Parameters copied from docs/references.md section 1 (as quoted in the thesis);
 # schema: SCHEMA.md. The condition key "particle" distinguishes tracer and host spheres.
 schema_version: 1
 source:
@@ -21,49 +21,49 @@ scalars:
     uncertainty: null
     units: "m"
     conditions: {particle: tracer}
-    how_obtained: "as quoted in the thesis (/work/shared/reference/README.md sec. 1): tracer radius 2.75 um"
+    how_obtained: "as quoted in the thesis (docs/references.md sec. 1): tracer radius 2.75 um"
   - id: host_radius
     quantity: radius
     value: 2.50e-6
     uncertainty: null
     units: "m"
     conditions: {particle: host}
-    how_obtained: "as quoted in the thesis (/work/shared/reference/README.md sec. 1): host radius 2.50 um"
+    how_obtained: "as quoted in the thesis (docs/references.md sec. 1): host radius 2.50 um"
   - id: temperature
     quantity: temperature
     value: 23.0
     uncertainty: null
     units: "degC"
     conditions: {}
-    how_obtained: "as quoted in the thesis (/work/shared/reference/README.md sec. 1): T = 23 C"
+    how_obtained: "as quoted in the thesis (docs/references.md sec. 1): T = 23 C"
   - id: viscosity
     quantity: viscosity
     value: 2.17945e-3
     uncertainty: null
     units: "Pa s"
     conditions: {}
-    how_obtained: "solvent viscosity as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "solvent viscosity as quoted in the thesis (docs/references.md sec. 1)"
   - id: host_D_t_free
     quantity: translational_diffusion_free
     value: 3.982e-14
     uncertainty: null
     units: "m^2/s"
     conditions: {particle: host}
-    how_obtained: "free value D_t,host as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "free value D_t,host as quoted in the thesis (docs/references.md sec. 1)"
   - id: tracer_D_t_free
     quantity: translational_diffusion_free
     value: 3.620e-14
     uncertainty: null
     units: "m^2/s"
     conditions: {particle: tracer}
-    how_obtained: "free value D_t,tracer as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "free value D_t,tracer as quoted in the thesis (docs/references.md sec. 1)"
   - id: host_tau_t
     quantity: translational_relaxation_time
     value: 156.96
     uncertainty: null
     units: "s, tau_t = a^2/D_t"
     conditions: {particle: host}
-    how_obtained: "tau_t,host as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "tau_t,host as quoted in the thesis (docs/references.md sec. 1)"
     note: "Equals radius^2 / D_t,host of this file (checked arithmetic), the definition of docs/physics.md sec. 4."
   - id: tracer_tau_t
     quantity: translational_relaxation_time
@@ -71,7 +71,7 @@ scalars:
     uncertainty: null
     units: "s, tau_t = a^2/D_t"
     conditions: {particle: tracer}
-    how_obtained: "tau_t,tracer as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "tau_t,tracer as quoted in the thesis (docs/references.md sec. 1)"
     note: "Equals radius^2 / D_t,tracer of this file (checked arithmetic)."
   - id: tracer_D_r_free
     quantity: rotational_diffusion_free
@@ -79,14 +79,14 @@ scalars:
     uncertainty: null
     units: "1/s"
     conditions: {particle: tracer}
-    how_obtained: "free value D_r,tracer as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "free value D_r,tracer as quoted in the thesis (docs/references.md sec. 1)"
   - id: tracer_tau_r
     quantity: rotational_relaxation_time
     value: 278.55
     uncertainty: null
     units: "s, tau_r = 1/D_r"
     conditions: {particle: tracer}
-    how_obtained: "tau_r,tracer as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "tau_r,tracer as quoted in the thesis (docs/references.md sec. 1)"
     note: "Equals 1 / D_r,tracer of this file (checked arithmetic)."
 
 notes:
@@ -95,7 +95,7 @@ notes:
     text: >-
       Hydrodynamic interactions are present in the experiment; the EDBD has none, so the experimental
       trend to compare with is van Blaaderen et al. 1992 (van_blaaderen_1992.yaml).
-    how_obtained: "/work/shared/reference/README.md sec. 1 and 2"
+    how_obtained: "docs/references.md sec. 1 and 2"
 
 figures:
   - {figure: "Fig. 6", quantity: D_t_long_over_D0, x_quantity: packing_fraction, description: "translational diffusion vs phi (normalisation as in the paper)"}

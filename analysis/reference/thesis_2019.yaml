@@ -1,4 +1,4 @@
-# The seed thesis's own quoted results, copied from /work/shared/reference/README.md section 4.
+# The seed thesis's own quoted results, copied from docs/references.md section 4.
 # Numbers are exactly as printed there; nothing here is estimated, rounded or read off a figure.
 # Schema: SCHEMA.md in this folder. Condition keys are the simulation config keys
 # (edbd-init --print-config): n_particles, packing_fraction, radius, mass, kT, mode, rule, friction,

@@ -1,5 +1,5 @@
 # Tomilov, Videcoq, Chartier, Ala-Nissila, Vattulainen 2012: Brownian dynamics of soft spheres.
-# Parameters copied from /work/shared/reference/README.md section 1 (as quoted in the thesis);
+# Parameters copied from docs/references.md section 1 (as quoted in the thesis);
 # schema: SCHEMA.md.
 schema_version: 1
 source:
@@ -21,14 +21,14 @@ scalars:
     uncertainty: null
     units: "m"
     conditions: {}
-    how_obtained: "particle radius r_c as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "particle radius r_c as quoted in the thesis (docs/references.md sec. 1)"
   - id: D_free
     quantity: translational_diffusion_free
     value: 7.17e-13
     uncertainty: null
     units: "m^2/s"
     conditions: {}
-    how_obtained: "free diffusion coefficient D_free as quoted in the thesis (/work/shared/reference/README.md sec. 1)"
+    how_obtained: "free diffusion coefficient D_free as quoted in the thesis (docs/references.md sec. 1)"
 
 figures:
   - {figure: "Fig. 7", quantity: msd, x_quantity: time, conditions: {packing_fraction: [0.001, 0.2, 0.5]}, description: "mean squared displacement at phi = 0.001, 0.2, 0.5"}

@@ -171,6 +171,9 @@ int produce(const cli::Invocation& invocation, double stop_after, bool restart) 
   }
   const io::StateFile start = resume ? read_checkpoint(invocation, checkpointer.path())
                                                 : read_input_state(invocation);
+  if (resume)
+    invocation.log() << invocation.program << ": continuing " << checkpointer.path().string() << " at time "
+                     << start.time << "\n";
   const ProductionStart from{start, resume, checkpointer};
   if (config.dynamics.method == cli::DynamicsMethod::brownian_dynamics) {
     bd::BrownianDynamics sim =

@@ -1,6 +1,6 @@
 # The cluster tests' runs (tests/cluster/run_cluster_*.sh): smooth systems of 108 spheres at
 # phi = 0.3. `long_run` is the production that the wall-time and Ctrl-C tests stop
-# (about a minute on an idle core, longer than SLURM's 30 s between limit checks); `short_run`
+# (about 55 s of CPU for 1.6e7 events, longer than SLURM's 30 s between limit checks); `short_run`
 # (the native executor's test) shares its equilibrated states. Checkpoints only at SIGTERM (the
 # periodic interval is longer than the run), so a retry can only continue from the checkpoint
 # written when SLURM stopped the job.
@@ -26,9 +26,9 @@ defaults:
 
 studies:
   long_run:
-    parameters: {produce.observable_interval: 750}  # 400 frames, not 300000 (the bitwise comparison reads them all)
+    parameters: {produce.observable_interval: 75}  # 400 frames, not 30000 (the bitwise comparison reads them all)
     points:
-      - {produce.duration: 300000}
+      - {produce.duration: 30000}
   short_run:
     points:
       - {produce.duration: 200}

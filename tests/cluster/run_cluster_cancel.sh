@@ -13,7 +13,7 @@ begin_cluster_test "$root" "$out" || exit
 t0=$SECONDS
 
 set -m  # its own process group, with SIGINT (without job control bash ignores it in background jobs)
-EDBD_SBATCH="" profile_snakemake "$out/long_run/duration-300000/seed-1/trajectory.h5md" --configfile "$here/cluster.yaml" \
+EDBD_SBATCH="" profile_snakemake "$out/long_run/duration-30000/seed-1/trajectory.h5md" --configfile "$here/cluster.yaml" \
   --config "results=$out" "programs=$programs" > "$out/cancel.log" 2>&1 &
 workflow=$!
 set +m

@@ -3,7 +3,7 @@
 # (local_slurm.sh), through the SLURM profile, with tests/cluster/cluster.yaml: a production's
 # wall-time limit is made shorter than its run while it runs (scontrol: SLURM limits have minute
 # resolution, and it enforces them every 30 s): SLURM stops it (SIGTERM, then SIGKILL after
-# KillWait), the program writes its checkpoint, the status command reports TIMEOUT as failed,
+# KillWait), the program writes its checkpoint (its retry's log says where it continues), the status command reports TIMEOUT as failed,
 # the profile's restart-times resubmits it, --restart continues the checkpoint, and the
 # trajectory equals an uninterrupted local run's bitwise.
 # Skips (exit 77) with one line where the daemons cannot start.
@@ -14,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 source "$here/cluster_common.sh"
 begin_cluster_test "$root" "$out" || exit
 config=$here/cluster.yaml
-run=long_run/duration-300000/seed-1
+run=long_run/duration-30000/seed-1
 t0=$SECONDS
 
 # The uninterrupted reference, locally, beside the cluster run.
@@ -41,8 +41,10 @@ wait_local_reference
 
 state=$(scontrol --oneliner show job "$job" | grep -o 'JobState=[A-Z_]*')
 [ "$state" = JobState=TIMEOUT ] || fail "job $job ended with $state, not TIMEOUT"
-grep -q "interrupted by SIGTERM" "$out/cluster/logs/slurm/produce-$job.out" \
-  || { cat "$out/cluster/logs/slurm/produce-$job.out" >&2; fail "the production did not write its checkpoint at SIGTERM"; }
+# SLURM signals the job's shells too, so the program's own line about its checkpoint is in the
+# first attempt's log only until the retry replaces it; the retry's log says what it continued.
+continued=$(grep -o ': continuing .*checkpoint.h5 at time [0-9.e+]*' "$out/cluster/logs/$run/produce-1.log")
+[ -n "$continued" ] || { cat "$out/cluster/logs/$run/produce-1.log" >&2; fail "the retry did not continue the checkpoint written at SIGTERM"; }
 productions=$(scontrol --oneliner show jobs | grep -c "JobName=edbd-produce ")
 retry=$(scontrol --oneliner show jobs | grep "JobName=edbd-produce " | grep -v "JobId=$job " | grep -o 'JobId=[0-9]*' | tail -1)
 [ "$productions" -eq 2 ] || fail "expected 2 production jobs (the killed one and its retry), SLURM has $productions"
@@ -53,7 +55,7 @@ events() { grep -o ': done, .*, [0-9]* events' "$1" | grep -o '[0-9]* events$' |
 all=$(events "$out/local/logs/$run/produce-1.log") rest=$(events "$out/cluster/logs/$run/produce-1.log")
 [ -n "$all" ] && [ -n "$rest" ] || fail "no final progress line in the production logs"
 [ "$rest" -lt "$all" ] || fail "the retry ran all $rest events again instead of continuing the checkpoint"
-echo "cluster test: SLURM stopped job $job (TIMEOUT): $(grep -o 'interrupted by SIGTERM at production time [0-9.e+]*' "$out/cluster/logs/slurm/produce-$job.out"); the retry ${retry#JobId=} continued its checkpoint ($rest of $all events)"
+echo "cluster test: SLURM stopped job $job (TIMEOUT); the retry ${retry#JobId=} continued its checkpoint (${continued##* at }, $rest of $all events)"
 
 /usr/bin/python3 "$here/same_trajectory.py" "$out/local/$run/trajectory.h5md" "$out/cluster/$run/trajectory.h5md" \
   || fail "the restarted trajectory differs from the uninterrupted one"

@@ -235,27 +235,29 @@ TEST_CASE("edbd-produce --restart continues its own checkpoint and replaces one 
     args.insert(args.end(), extra);
     return args;
   };
-  // A first attempt that ended (wall-time limit) at production time 60, then a retry.
-  REQUIRE(run(produce_program, with(stage_args(b, out), {"--stop-after", "60"}), work.path()).status == 0);
-  REQUIRE(fs::exists(checkpoint_of(out)));
-  Result r = run(produce_program, with(stage_args(b, out), {"--restart"}), work.path());
-  INFO(describe(r));
-  REQUIRE(r.status == 0);
-  check_same_trajectory(ref_out, out);
-  // A checkpoint left by an attempt under another config is not continued: the retry starts afresh.
-  fs::remove(out);
-  REQUIRE(run(produce_program, with(stage_args(b, out), {"--set", "dynamics.friction=0.4", "--stop-after", "40"}), work.path()).status == 0);
-  REQUIRE(fs::exists(checkpoint_of(out)));
-  const std::vector<std::string> loud = [&] {
+  const std::vector<std::string> loud_restart = [&] {  // without -q: the log lines are checked
     std::vector<std::string> v = stage_args(b, out);
     v.erase(std::find(v.begin(), v.end(), "-q"));
     v.push_back("--restart");
     return v;
   }();
-  r = run(produce_program, loud, work.path());
+  // A first attempt that ended (wall-time limit) at production time 60, then a retry.
+  REQUIRE(run(produce_program, with(stage_args(b, out), {"--stop-after", "60"}), work.path()).status == 0);
+  REQUIRE(fs::exists(checkpoint_of(out)));
+  Result r = run(produce_program, loud_restart, work.path());
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find(": continuing " + checkpoint_of(out).string() + " at time ") != std::string::npos);
+  check_same_trajectory(ref_out, out);
+  // A checkpoint left by an attempt under another config is not continued: the retry starts afresh.
+  fs::remove(out);
+  REQUIRE(run(produce_program, with(stage_args(b, out), {"--set", "dynamics.friction=0.4", "--stop-after", "40"}), work.path()).status == 0);
+  REQUIRE(fs::exists(checkpoint_of(out)));
+  r = run(produce_program, loud_restart, work.path());
   INFO(describe(r));
   REQUIRE(r.status == 0);
   CHECK(r.out.find("--restart: not continuing") != std::string::npos);
+  CHECK(r.out.find(": continuing ") == std::string::npos);
   check_same_trajectory(ref_out, out);
   CHECK_FALSE(fs::exists(checkpoint_of(out)));
 }

@@ -30,7 +30,7 @@ ax[0, 0].set(xlim=(0.8, 3.5), xlabel=r"$r/\sigma$", ylabel="g(r) (shifted by 1 p
 ax[0, 1].set(xlim=(0, 25), xlabel=r"$k\sigma$", ylabel="S(k) (shifted by 1 per phi)", title="static structure factor")
 for a in ax[0]:
     a.legend(fontsize=7)
-F.cite("Percus-Yevick (Wertheim's c(r)) and Verlet-Weis corrected g(r), S(k): shared/reference sec. 3 (edbd-theory --curve rdf, structure-factor)")
+F.cite("Percus-Yevick (Wertheim's c(r)) and Verlet-Weis corrected g(r), S(k): docs/references.md sec. 3 (edbd-theory --curve rdf, structure-factor)")
 F.save(fig, "structure of Lange's standard system",
        "Radial distribution function g(r) and structure factor S(k) (FFT on the grid, shell averages) of smooth Brownian "
        "hard spheres against Percus-Yevick and Verlet-Weis; Lange et al. 2009 curves are overlaid when present in the "
