@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Side-by-side benchmark of two edbd-bench binaries on a noisy machine.
 
 Runs the baseline and the candidate alternately (order swapped every repeat), the same cases and

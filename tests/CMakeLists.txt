@@ -99,7 +99,9 @@ set_tests_properties("cluster: status command maps every SLURM job state" PROPER
 # COST (seconds on an idle 2-core machine, approximately) makes ctest start them first, and they
 # are not RUN_SERIAL: the shorter tests fill the cores their job graphs leave idle (they run their
 # own `snakemake -j2`; results folders and SLURM clusters of their own, so nothing is shared).
-# RESOURCE_LOCK slurm: one local SLURM at a time (each test's node has every core).
+# The cluster tests run side by side: each starts its own single-node SLURM (own folder, free
+# ports; local_slurm.sh), and three of them mostly wait for SLURM, so a lock between them only
+# lengthened the critical path (in CI their chain was the whole suite's wall time).
 find_program(SNAKEMAKE snakemake)
 if(SNAKEMAKE)
   # Seconds: lint, a failing job's error line (tests/workflow/run_workflow_checks.sh).
@@ -126,22 +128,22 @@ if(SNAKEMAKE)
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-tiny
                    ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
   set_tests_properties("cluster: tiny workflow through the SLURM profile equals the local run"
-                       PROPERTIES TIMEOUT 3000 LABELS slow COST 250 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
+                       PROPERTIES TIMEOUT 3000 LABELS slow COST 250 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
   # A production stopped at its wall-time limit (SIGTERM checkpoint) is resubmitted and continued
   # bitwise; Ctrl-C cancels the submitted jobs; Snakemake's native --slurm executor.
   add_test(NAME "cluster: wall-time kill is retried and continued bitwise"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_walltime.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-walltime)
   set_tests_properties("cluster: wall-time kill is retried and continued bitwise"
-                       PROPERTIES TIMEOUT 1800 LABELS slow COST 100 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 1800 LABELS slow COST 100 SKIP_RETURN_CODE 77)
   add_test(NAME "cluster: Ctrl-C cancels the submitted jobs"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_cancel.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-cancel)
   set_tests_properties("cluster: Ctrl-C cancels the submitted jobs"
-                       PROPERTIES TIMEOUT 900 LABELS slow COST 30 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 900 LABELS slow COST 30 SKIP_RETURN_CODE 77)
   add_test(NAME "cluster: native --slurm executor gives the local trajectory"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_native.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-native)
   set_tests_properties("cluster: native --slurm executor gives the local trajectory"
-                       PROPERTIES TIMEOUT 900 LABELS slow COST 40 RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
+                       PROPERTIES TIMEOUT 900 LABELS slow COST 40 SKIP_RETURN_CODE 77)
 endif()

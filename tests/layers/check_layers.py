@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The layer rule of docs/architecture.md: a file in src/<folder>/ may #include "<other>/..." only
 for the folders listed in <folder>'s row of the table there, and every folder of src/ has a row.
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Snakemake cluster-status command for SLURM: prints running, success or failed for one job.
 
     status.py JOBID        (the first line of `sbatch --parsable`: JOBID or JOBID;CLUSTER)
