@@ -4,6 +4,7 @@
 // after equilibrating away from the FCC lattice. Usage: edbd-bench [case ...] (default: all).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,8 @@
 #include <filesystem>
 
 #include "cli/config.hpp"
+#include "core/compression.hpp"
+#include "core/growth_compression.hpp"
 #include "core/initial_state.hpp"
 #include "io/h5md.hpp"
 #include "pipeline/stages.hpp"
@@ -30,6 +33,7 @@ using namespace edbd;
 
 double g_skin = SimulationOptions{}.neighbour_skin;  // --skin overrides, for tuning
 double g_brownian_time = 1000.0;                     // --brownian-time overrides
+double g_growth_rate = 0.02;                         // --growth-rate overrides (d sigma/dt / sqrt(kT/m))
 
 // Resident set size of this process now (Linux /proc/self/statm), 0 where unknown.
 double resident_bytes() {
@@ -259,6 +263,38 @@ void brownian_dynamics_case() {
   std::fflush(stdout);
 }
 
+// Compression (issue "engine", item 3): N = 1372 spheres from a random insertion at phi = 0.2 to
+// phi_target, by event-driven growth (compress_by_growth, the init stage's method, at growth rate
+// d sigma/dt = rate sqrt(kT/m)) and, in the same run as the baseline, by the former alternation of
+// Newtonian runs and box shrinks limited by the closest pair (compress). Same start for both.
+void compression_case(const char* name, std::size_t n, double phi_target, double rate, bool baseline) {
+  ParticleState start = ParticleState::uniform(n, 1.0, 1.0, 0.4);
+  const Box box = place_randomly(start, 0.2, 42);
+  assign_maxwell_boltzmann(start, 1.0, 43);
+  ParticleState grown = start;
+  GrowthCompressionOptions o;
+  o.growth_rate = growth_rate_for(grown, 1.0, rate);
+  const auto t0 = std::chrono::steady_clock::now();
+  const GrowthCompressionResult r = compress_by_growth(grown, box, phi_target, o);
+  const double wall = seconds_since(t0);
+  double wall_old = std::nan("");
+  unsigned long long steps_old = 0;
+  if (baseline) {
+    ParticleState shrunk = start;
+    const auto t1 = std::chrono::steady_clock::now();
+    steps_old = compress(shrunk, box, phi_target).steps;
+    wall_old = seconds_since(t1);
+  }
+  std::printf(
+      "case=%s N=%zu phi_start=0.200 phi=%.3f growth_rate_over_thermal=%g wall_s=%.3f collisions=%llu "
+      "collisions_per_s=%.4g rescales=%llu list_epochs=%llu wall_s_old=%.3f steps_old=%llu "
+      "ratio_new_over_old=%.4f version=%s\n",
+      name, n, phi_target, rate, wall, static_cast<unsigned long long>(r.collisions), r.collisions / wall,
+      static_cast<unsigned long long>(r.rescales), static_cast<unsigned long long>(r.list_epochs), wall_old,
+      steps_old, wall / wall_old, version);
+  std::fflush(stdout);
+}
+
 bool wanted(const std::vector<std::string>& cases, const std::string& name) {
   if (cases.empty()) return true;
   for (const auto& c : cases)
@@ -272,12 +308,17 @@ int main(int argc, char** argv) {
   std::vector<std::string> cases;
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--help") || !std::strcmp(argv[k], "-h")) {
-      std::printf("usage: edbd-bench [--skin fraction] [--brownian-time t] [case-prefix ...]\ncases: a_1372_phi0.494 b_1e5_phi0.45 "
-                  "c_scaling_1e3 c_scaling_1e4 c_scaling_1e5 c_scaling_1e6 d_thesis_brownian e_analysis g_bd_1372_phi0.45\n");
+      std::printf("usage: edbd-bench [--skin fraction] [--brownian-time t] [--growth-rate r] [case-prefix ...]\ncases: a_1372_phi0.494 b_1e5_phi0.45 "
+                  "c_scaling_1e3 c_scaling_1e4 c_scaling_1e5 c_scaling_1e6 d_thesis_brownian e_analysis g_bd_1372_phi0.45 "
+                  "h_compress_1372_phi0.494 h_compress_1e5_phi0.58\n");
       return 0;
     }
     if (!std::strcmp(argv[k], "--brownian-time") && k + 1 < argc) {
       g_brownian_time = std::atof(argv[++k]);
+      continue;
+    }
+    if (!std::strcmp(argv[k], "--growth-rate") && k + 1 < argc) {
+      g_growth_rate = std::atof(argv[++k]);
       continue;
     }
     if (!std::strcmp(argv[k], "--skin") && k + 1 < argc) {
@@ -295,5 +336,7 @@ int main(int argc, char** argv) {
   if (wanted(cases, "d_thesis_brownian")) thesis_brownian_case(g_brownian_time);
   if (wanted(cases, "e_analysis")) analysis_case();
   if (wanted(cases, "g_bd_1372_phi0.45")) brownian_dynamics_case();
+  if (wanted(cases, "h_compress_1372_phi0.494")) compression_case("h_compress_1372_phi0.494", 1372, 0.494, g_growth_rate, true);
+  if (wanted(cases, "h_compress_1e5_phi0.58")) compression_case("h_compress_1e5_phi0.58", 100000, 0.58, g_growth_rate, false);
   return 0;
 }

@@ -36,7 +36,7 @@
 
 #include "core/collision_rule_table.hpp"
 #include "core/collision_rules.hpp"
-#include "core/compression.hpp"
+#include "core/growth_compression.hpp"
 #include "core/particles.hpp"
 #include "core/simulation.hpp"
 
@@ -82,9 +82,9 @@ struct InitConfig {
   uint64_t random_max_attempts = 100000000;
   double random_max_packing_fraction = 0.38;
   double compress_initial_packing_fraction = 0.2;
-  double compress_collisions_per_particle = 0.5;
-  double compress_gap_fraction = 0.9;
-  uint64_t compress_max_steps = 200000;
+  double compress_growth_rate = 0.02;
+  double compress_collisions_per_rescale = 1.0;
+  double compress_max_collisions_per_particle = 1e5;
   double compress_max_packing_fraction = 0.6;
   bool operator==(const InitConfig&) const = default;
 };
@@ -237,8 +237,10 @@ SimulationOptions simulation_options(const Config& config);
 // kT and skin from the config; production = simulation_options() with the equilibrate seed.
 SimulationOptions equilibration_options(const Config& config);
 
-// Options of the compression start (init.method compress).
-CompressionOptions compression_options(const Config& config);
+// Options of the compression start (init.method compress): growth rate g for a contact distance
+// growing at init.compress_growth_rate sqrt(kT/m) (core/growth_compression.hpp), kT, rescale
+// interval and collision limit.
+GrowthCompressionOptions compression_options(const Config& config);
 
 // The moment of inertia I = k m a^2 of the configured spheres (core/mechanics.hpp).
 double moment_of_inertia(const Config& config);

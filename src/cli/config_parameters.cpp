@@ -83,9 +83,9 @@ std::vector<Param> build_registry() {
                    "Initial configuration: fcc = FCC lattice with a random displacement that "
                    "cannot overlap (N = 4 n^3); random = random sequential insertion (low phi, "
                    "up to init.random_max_packing_fraction); compress = random insertion at "
-                   "init.compress_initial_packing_fraction, then short Newtonian runs "
-                   "alternating with affine shrinks of the box to the target (amorphous, up to "
-                   "init.compress_max_packing_fraction)."));
+                   "init.compress_initial_packing_fraction, then event-driven growth of the "
+                   "spheres (Lubachevsky-Stillinger) onto the exact box of the target (amorphous, "
+                   "up to init.compress_max_packing_fraction)."));
   r.push_back(real_param("init", &C::init, "fcc_displacement", &InitConfig::fcc_displacement,
                          unit_closed, "dimensionless", "",
                          "fcc: radius of the random displacement ball as a fraction of the largest "
@@ -106,18 +106,20 @@ std::vector<Param> build_registry() {
                  RealRange{0.0, random_close_packing, false, false}, "dimensionless", "",
                  "compress: packing fraction of the random insertion the compression starts from "
                  "(at most init.random_max_packing_fraction)."));
-  r.push_back(real_param("init", &C::init, "compress_collisions_per_particle",
-                         &InitConfig::compress_collisions_per_particle, positive, "count", "",
-                         "compress: collisions per particle of the Newtonian smooth elastic run "
-                         "between two shrinks of the box (more = closer to equilibrium)."));
-  r.push_back(real_param("init", &C::init, "compress_gap_fraction",
-                         &InitConfig::compress_gap_fraction, RealRange{0.0, 1.0, false, false},
-                         "dimensionless", "",
-                         "compress: each shrink closes this fraction of the closest pair's "
-                         "relative gap."));
-  r.push_back(int_param("init", &C::init, "compress_max_steps", &InitConfig::compress_max_steps,
-                        IntRange{1, std::numeric_limits<uint64_t>::max()}, "count", "",
-                        "compress: shrinks before the compression counts as jammed (an error)."));
+  r.push_back(real_param("init", &C::init, "compress_growth_rate", &InitConfig::compress_growth_rate,
+                         positive, "dimensionless", "",
+                         "compress: growth speed of the contact distance in units of the thermal "
+                         "speed sqrt(kT/m), d sigma/dt = rate sqrt(kT/m) (radii grow linearly, "
+                         "a(t) = a (1 + g t)); slower = closer to equilibrium, faster = jams "
+                         "earlier."));
+  r.push_back(real_param("init", &C::init, "compress_collisions_per_rescale",
+                         &InitConfig::compress_collisions_per_rescale, positive, "count", "",
+                         "compress: collisions per particle between two rescalings of the "
+                         "velocities to kT (the growth heats the system)."));
+  r.push_back(real_param("init", &C::init, "compress_max_collisions_per_particle",
+                         &InitConfig::compress_max_collisions_per_particle, positive, "count", "",
+                         "compress: collisions per particle before the compression counts as "
+                         "jammed (an error)."));
   r.push_back(real_param("init", &C::init, "compress_max_packing_fraction",
                          &InitConfig::compress_max_packing_fraction,
                          RealRange{0.0, random_close_packing, false, true}, "dimensionless", "",

@@ -1,5 +1,6 @@
 // Builders of the engine's option types from a validated config.
 #include <algorithm>
+#include <cmath>
 
 #include "cli/config.hpp"
 #include "core/collision_rule_table.hpp"
@@ -70,12 +71,15 @@ SimulationOptions equilibration_options(const Config& config) {
   return o;
 }
 
-CompressionOptions compression_options(const Config& config) {
+GrowthCompressionOptions compression_options(const Config& config) {
   validate_sections(config, {"system", "init"});
-  CompressionOptions o;
-  o.collisions_per_particle = config.init.compress_collisions_per_particle;
-  o.gap_fraction = config.init.compress_gap_fraction;
-  o.max_steps = config.init.compress_max_steps;
+  GrowthCompressionOptions o;
+  // d sigma/dt = rate sqrt(kT/m) with sigma = 2 a: g = rate sqrt(kT/m) / (2 a).
+  o.growth_rate = config.init.compress_growth_rate * std::sqrt(config.system.kT / config.system.mass) /
+                  (2.0 * config.system.radius);
+  o.kT = config.system.kT;
+  o.rescale_collisions_per_particle = config.init.compress_collisions_per_rescale;
+  o.max_collisions_per_particle = config.init.compress_max_collisions_per_particle;
   return o;
 }
 

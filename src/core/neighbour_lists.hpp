@@ -33,6 +33,8 @@ class NeighbourLists {
     for (const uint32_t* p = begin(i); p != end(i); ++p) erase(*p, i);
     count_[i] = 0;
   }
+  // Empties every list (capacity kept).
+  void clear() { std::fill(count_.begin(), count_.end(), 0); }
   std::size_t memory_bytes() const {
     return ids_.capacity() * sizeof(uint32_t) + count_.capacity() * sizeof(uint16_t);
   }

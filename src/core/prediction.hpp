@@ -1,5 +1,6 @@
 #pragma once
 // Exact collision prediction for two hard spheres in free flight (physics.md section 2).
+#include <algorithm>
 #include <cmath>
 
 #include "core/vec.hpp"
@@ -29,6 +30,29 @@ inline double predict_collision_before(const Vec3& dr, const Vec3& dv, double si
   if (c <= 0.0) return 0.0;
   if (c >= -2.0 * b * deadline) return infinity;
   const double disc = b * b - dv.squaredNorm() * c;
+  if (disc < 0.0) return infinity;
+  return c / (-b + std::sqrt(disc));
+}
+
+// Growing spheres (Lubachevsky-Stillinger compression, physics.md sec. 5): the contact distance
+// grows linearly, sigma(now + tau) = sigma + sigma_rate tau (sigma_rate >= 0). The gap
+// f(tau) = |dr + dv tau|^2 - (sigma + sigma_rate tau)^2 = A tau^2 + 2 B tau + C with
+// A = dv^2 - sigma_rate^2, B = dr.dv - sigma sigma_rate, C = dr^2 - sigma^2; the earliest tau >= 0
+// with f(tau) = 0 and f decreasing, or infinity. Pairs at or (by rounding) inside contact with
+// B < 0 collide at once; with B >= 0 they separate, and meet again only when A < 0 (relative speed
+// below the growth speed). Each root is written without cancellation. sigma_rate = 0 gives
+// predict_collision's result.
+inline double predict_growing_collision(const Vec3& dr, const Vec3& dv, double sigma, double sigma_rate) {
+  const double a = dv.squaredNorm() - sigma_rate * sigma_rate;
+  const double b = dr.dot(dv) - sigma * sigma_rate;
+  const double c = dr.squaredNorm() - sigma * sigma;
+  if (b >= 0.0) {
+    if (!(a < 0.0)) return infinity;  // receding at least as fast as the growth, for ever
+    // f rises, then falls through zero at the larger root (B + sqrt(B^2 - AC)) / (-A).
+    return (b + std::sqrt(std::max(0.0, b * b - a * c))) / -a;
+  }
+  if (c <= 0.0) return 0.0;
+  const double disc = b * b - a * c;  // > B^2 > 0 when A < 0
   if (disc < 0.0) return infinity;
   return c / (-b + std::sqrt(disc));
 }

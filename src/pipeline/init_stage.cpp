@@ -1,5 +1,5 @@
 #include "base/number_text.hpp"
-#include "core/compression.hpp"
+#include "core/growth_compression.hpp"
 #include "core/initial_state.hpp"
 #include "core/random.hpp"
 #include "pipeline/stages.hpp"
@@ -35,7 +35,7 @@ io::StateFile initial_state(const cli::Invocation& invocation) {
       if (phi > start) {
         invocation.log() << invocation.program << ": compressing from phi = " << start << " to "
                          << phi << "\n";
-        box = compress(particles, box, phi, cli::compression_options(config)).box;
+        box = compress_by_growth(particles, box, phi, cli::compression_options(config)).box;
       }
       break;
     }

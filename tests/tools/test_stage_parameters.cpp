@@ -24,7 +24,7 @@ const std::vector<std::string> base = {
 // Valid values, all different from base and the defaults, for every key a stage might ignore.
 const std::map<std::string, std::vector<std::string>> changed = {
     {"init", {"init.method=compress", "init.fcc_displacement=0.5", "init.random_max_packing_fraction=0.35",
-              "init.compress_initial_packing_fraction=0.15", "init.compress_max_steps=1000"}},
+              "init.compress_initial_packing_fraction=0.15", "init.compress_max_collisions_per_particle=1000"}},
     {"dynamics", {"dynamics.mode=newtonian", "dynamics.rule=coulomb", "dynamics.friction=0.3",
                   "dynamics.dt_t=0.02", "dynamics.dt_r=0.005"}},
     {"equilibrate", {"equilibrate.dynamics=production", "equilibrate.max_time=77", "equilibrate.check_interval=7",
