@@ -275,23 +275,28 @@ void compression_case(const char* name, std::size_t n, double phi_target, double
   GrowthCompressionOptions o;
   o.growth_rate = growth_rate_for(grown, 1.0, rate);
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   const GrowthCompressionResult r = compress_by_growth(grown, box, phi_target, o);
   const double wall = seconds_since(t0);
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   double wall_old = std::nan("");
   unsigned long long steps_old = 0;
+  double cpu_old = std::nan("");
   if (baseline) {
     ParticleState shrunk = start;
     const auto t1 = std::chrono::steady_clock::now();
+    const std::clock_t c1 = std::clock();
     steps_old = compress(shrunk, box, phi_target).steps;
     wall_old = seconds_since(t1);
+    cpu_old = static_cast<double>(std::clock() - c1) / CLOCKS_PER_SEC;
   }
   std::printf(
-      "case=%s N=%zu phi_start=0.200 phi=%.3f growth_rate_over_thermal=%g wall_s=%.3f collisions=%llu "
-      "collisions_per_s=%.4g rescales=%llu list_epochs=%llu wall_s_old=%.3f steps_old=%llu "
-      "ratio_new_over_old=%.4f version=%s\n",
-      name, n, phi_target, rate, wall, static_cast<unsigned long long>(r.collisions), r.collisions / wall,
+      "case=%s N=%zu phi_start=0.200 phi=%.3f growth_rate_over_thermal=%g wall_s=%.3f cpu_s=%.3f "
+      "collisions=%llu collisions_per_s=%.4g rescales=%llu list_epochs=%llu wall_s_old=%.3f cpu_s_old=%.3f "
+      "steps_old=%llu ratio_new_over_old=%.4f cpu_ratio_new_over_old=%.4f version=%s\n",
+      name, n, phi_target, rate, wall, cpu, static_cast<unsigned long long>(r.collisions), r.collisions / wall,
       static_cast<unsigned long long>(r.rescales), static_cast<unsigned long long>(r.list_epochs), wall_old,
-      steps_old, wall / wall_old, version);
+      cpu_old, steps_old, wall / wall_old, cpu / cpu_old, version);
   std::fflush(stdout);
 }
 

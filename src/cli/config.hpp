@@ -83,7 +83,7 @@ struct InitConfig {
   double random_max_packing_fraction = 0.38;
   double compress_initial_packing_fraction = 0.2;
   double compress_growth_rate = 0.02;
-  double compress_collisions_per_rescale = 1.0;
+  double compress_collisions_per_rescale = 2.0;
   double compress_max_collisions_per_particle = 1e5;
   double compress_max_packing_fraction = 0.6;
   bool operator==(const InitConfig&) const = default;

@@ -1,7 +1,8 @@
 #pragma once
-// Compression to a target packing fraction (for dense fluids up to freezing and glassy,
-// amorphous states up to about 0.58): short Newtonian smooth elastic runs alternate with
-// affine shrinking of box and positions, each shrink stopping short of the closest pair.
+// The former compression route, kept as the baseline of edbd-bench (case h_compress): short
+// Newtonian smooth elastic runs alternate with affine shrinking of box and positions, each shrink
+// stopping short of the closest pair (O(N^2) in all: the shrinks get smaller with N). The init
+// stage compresses by event-driven growth instead (growth_compression.hpp).
 // Radii, masses and velocities are kept (the radius is a physical parameter, not a knob).
 #include <cstdint>
 

@@ -263,11 +263,13 @@ class GrowingSpheres {
     return b > 0.0 ? -c / (b + root) : (root - b) / a;
   }
 
-  double pair_time(uint32_t i, const Vec3& ri, uint32_t j) const {
+  // Contact time of i (at now_, position ri) and j; infinity if not before `deadline`.
+  double pair_time(uint32_t i, const Vec3& ri, uint32_t j, double deadline) const {
     const Kinematics& kj = kin_[j];
     const Vec3 dr = box_.nearby_image(ri - position_now(j));
     const double sum = kin_[i].radius + kj.radius;
-    return predict_growing_collision(dr, kin_[i].velocity - kj.velocity, sum * scale(now_), sum * g_);
+    return predict_growing_collision_before(dr, kin_[i].velocity - kj.velocity, sum * scale(now_), sum * g_,
+                                            deadline);
   }
 
   void predict(uint32_t i) {
@@ -277,7 +279,7 @@ class GrowingSpheres {
     if (!(now_ + best < horizon_)) best = horizon_ - now_, partner = no_event;
     const Vec3 ri = kin_[i].position;
     for (const uint32_t* p = neighbours_.begin(i); p != neighbours_.end(i); ++p) {
-      const double tau = pair_time(i, ri, *p);
+      const double tau = pair_time(i, ri, *p, best);
       if (tau < best) best = tau, partner = *p;
     }
     event_partner_[i] = partner;
@@ -298,7 +300,7 @@ class GrowingSpheres {
       for (const uint32_t* p = neighbours_.begin(i); p != neighbours_.end(i); ++p) {
         const uint32_t j = *p;
         if (j < i) continue;
-        const double tau = pair_time(i, ri, j);
+        const double tau = pair_time(i, ri, j, std::max(event_time_[i], event_time_[j]));
         if (tau < event_time_[i]) event_time_[i] = tau, event_partner_[i] = j;
         if (tau < event_time_[j]) event_time_[j] = tau, event_partner_[j] = i;
       }

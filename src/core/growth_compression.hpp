@@ -22,7 +22,7 @@ namespace edbd {
 struct GrowthCompressionOptions {
   double growth_rate = 0.0;                      // g in a_i(t) = a_i (1 + g t), 1/time; > 0
   double kT = 1.0;                               // velocities are rescaled to this temperature
-  double rescale_collisions_per_particle = 1.0;  // collisions per particle between rescales
+  double rescale_collisions_per_particle = 2.0;  // collisions per particle between rescales
   double neighbour_skin = 0.3;                   // list skin, in final largest contact distances
   double max_collisions_per_particle = 1e5;      // give up (jammed) after this many
 };

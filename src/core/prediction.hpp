@@ -57,4 +57,22 @@ inline double predict_growing_collision(const Vec3& dr, const Vec3& dv, double s
   return c / (-b + std::sqrt(disc));
 }
 
+// As predict_growing_collision, but returns infinity early (without the square root) when the
+// contact cannot come before `deadline`: for A >= 0 and B < 0 the root is never below C/(-2B).
+inline double predict_growing_collision_before(const Vec3& dr, const Vec3& dv, double sigma,
+                                               double sigma_rate, double deadline) {
+  const double a = dv.squaredNorm() - sigma_rate * sigma_rate;
+  const double b = dr.dot(dv) - sigma * sigma_rate;
+  const double c = dr.squaredNorm() - sigma * sigma;
+  if (b >= 0.0) {
+    if (!(a < 0.0)) return infinity;
+    return (b + std::sqrt(std::max(0.0, b * b - a * c))) / -a;
+  }
+  if (c <= 0.0) return 0.0;
+  if (a >= 0.0 && c >= -2.0 * b * deadline) return infinity;
+  const double disc = b * b - a * c;
+  if (disc < 0.0) return infinity;
+  return c / (-b + std::sqrt(disc));
+}
+
 }  // namespace edbd

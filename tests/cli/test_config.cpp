@@ -505,12 +505,12 @@ TEST_CASE("cli: simulation options and particles come from the config", "[cli]")
   CHECK(s.inertia[7] == Approx(0.5 * 3 * 0.25));
   const GrowthCompressionOptions co =
       compression_options(with({"init.method=compress", "init.compress_growth_rate=0.05",
-                                "init.compress_collisions_per_rescale=2",
+                                "init.compress_collisions_per_rescale=3",
                                 "init.compress_max_collisions_per_particle=77", "system.radius=0.5",
                                 "system.mass=4", "system.kT=0.25", "system.packing_fraction=0.55"}));
   CHECK(co.growth_rate == Approx(0.05 * std::sqrt(0.25 / 4.0) / (2.0 * 0.5)).epsilon(1e-15));
   CHECK(co.kT == 0.25);
-  CHECK(co.rescale_collisions_per_particle == 2.0);
+  CHECK(co.rescale_collisions_per_particle == 3.0);
   CHECK(co.max_collisions_per_particle == 77.0);
   CHECK(config_error([] { with({"init.compress_growth_rate=0"}); }) ==
         "--set 'init.compress_growth_rate=0': init.compress_growth_rate: value must be in (0, "

@@ -53,6 +53,13 @@ TEST_CASE("growth: collision times of growing spheres equal the closed forms", "
       const Vec3 dv(rng.normal(), rng.normal(), rng.normal());
       if (dr.norm() <= sigma) continue;
       CHECK(predict_growing_collision(dr, dv, sigma, 0.0) == predict_collision(dr, dv, sigma));
+      {  // the early-out variant: the same time when it comes before the deadline, else none
+        const double r = 0.3 * rng.uniform(), deadline = 2.0 * rng.uniform();
+        const double t = predict_growing_collision(dr, dv, sigma, r);
+        const double early = predict_growing_collision_before(dr, dv, sigma, r, deadline);
+        if (t < deadline) REQUIRE(early == t);
+        else REQUIRE(!(early < deadline));
+      }
       const double r = 2.0 * rng.uniform();  // growth up to twice the thermal speed (A < 0 too)
       const double tau = predict_growing_collision(dr, dv, sigma, r);
       if (dv.squaredNorm() < r * r) REQUIRE(std::isfinite(tau));  // slower than the growth: caught
