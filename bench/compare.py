@@ -19,6 +19,7 @@ FIGURES = {
     "collisions_per_s": True,
     "ns_per_collision": False,
     "wall_s": False,
+    "cpu_s": False,
     "wall_s_smooth_translational_only": False,
     "random_floor_s": False,
     "frames_per_s": True,

@@ -107,6 +107,46 @@ TEST_CASE("growth: the collision leaves the pair separating faster than the cont
   CHECK(dp.x() == Approx(1.5 * 2.0));  // mu = 1, u = -1.5, u' = 1.5
 }
 
+TEST_CASE("growth: two unequal spheres collide at the quadratic's time with the LS rule", "[growth]") {
+  // Head-on along x in a box of 20: a = 0.5, 0.8 (sigma = 1.3), m = 1, 3, gap 3 - 1.3, closing at
+  // 0.6 + sigma g. Growth to s = 1.3 ends before the first list epoch (no rescale but the first,
+  // an identity by the choice of kT, and the last); the pair meets once, then separates.
+  ParticleState s = ParticleState::uniform(2, 0.5, 1.0, 0.4);
+  s.radius[1] = 0.8, s.mass[1] = 3.0, s.inertia[1] = 0.4 * 3.0 * 0.64;
+  s.position = {Vec3(5, 7, 9), Vec3(8, 7, 9)};
+  s.velocity = {Vec3(0.4, 0, 0), Vec3(-0.2, 0, 0)};
+  const Box box(20.0);
+  const double e0 = 0.5 * (1.0 * 0.16 + 3.0 * 0.04);
+  GrowthCompressionOptions o;
+  o.kT = e0 / 1.5;  // (3/2)(N - 1) kT = E: the first rescale keeps the velocities
+  o.growth_rate = 0.1;
+  o.neighbour_skin = 1.0;
+  o.rescale_collisions_per_particle = 100;
+  const double phi0 = sphere_volume(s) / box.volume(), target_phi = phi0 * 1.3 * 1.3 * 1.3;
+  const GrowthCompressionResult r = compress_by_growth(s, box, target_phi, o);
+  REQUIRE(r.collisions == 1);
+  CHECK(r.list_epochs == 1);
+  // The oracle: contact when 3 - 0.6 t = 1.3 (1 + g t); u = -0.6 -> u' = 2 sigma' - u.
+  const double g = 0.1, sigma = 1.3, rate = sigma * g;
+  const double t_c = (3.0 - sigma) / (0.6 + rate);
+  const double mu = 0.75, u = -0.6, u_after = 2 * rate - u;
+  const double vi = 0.4 - mu * (u_after - u) / 1.0, vj = -0.2 + mu * (u_after - u) / 3.0;  // n = -x
+  const Box target = box_for_packing_fraction(sphere_volume(s), target_phi);
+  CHECK(r.box.edge == target.edge);
+  const double t_stop = (box.edge / target.edge * (1.0 + 1e-9) - 1.0) / g;
+  CHECK(r.growth_time == t_stop);
+  const double xi = 5.0 + 0.4 * t_c + vi * (t_stop - t_c), xj = 8.0 - 0.2 * t_c + vj * (t_stop - t_c);
+  const double shrink = target.edge / box.edge;
+  CHECK(s.position[0].x() == Approx(xi * shrink).epsilon(1e-12));
+  CHECK(s.position[1].x() == Approx(xj * shrink).epsilon(1e-12));
+  CHECK(s.position[0].y() == Approx(7.0 * shrink).epsilon(1e-14));
+  // At the end the velocities are rescaled to the energy (3/2) kT = e0.
+  const double lambda = std::sqrt(e0 / (0.5 * (vi * vi + 3.0 * vj * vj)));
+  CHECK(s.velocity[0].x() == Approx(lambda * vi).epsilon(1e-12));
+  CHECK(s.velocity[1].x() == Approx(lambda * vj).epsilon(1e-12));
+  CHECK(s.velocity[0].y() == 0.0);
+}
+
 namespace {
 
 // A binary mixture (radii 0.5/0.7, masses 1/3) at phi = 0.2 by random insertion, kT = 0.6.
