@@ -1,7 +1,8 @@
 # The workflow's cost model (workflow/scripts/edbd_cost.py): for each kind of job, its one-core
 # seconds and its peak memory (MB) as constant + sum of coefficient x work, the work being what
 # edbd-config reports for the job's point (src/pipeline/plan.cpp): particles N; compression N times
-# the integral of the Carnahan-Starling contact value over the compression's phi range; events
+# the integral of the Carnahan-Starling contact value over the compression's phi range over the
+# growth rate; events
 # the Enskog collisions plus Brownian redraws; frame_particles frames written or read times N (times
 # the ensemble for an analysis); structure the structure frames times (N + FFT grid points) (times
 # the ensemble). theory:<curve> entries are single curves, theory all of them. Fitted (least

@@ -251,16 +251,7 @@ class GrowingSpheres {
 
   // Time from now_ until i (at now_) is skin/2 from its centre (as Simulation::list_exit_time).
   double list_exit_time(uint32_t i) const {
-    const Vec3 d = kin_[i].position - list_centre_[i];
-    const Vec3& v = kin_[i].velocity;
-    const double a = v.squaredNorm();
-    if (a == 0.0) return infinity;
-    const double h = horizon_ - now_;
-    if (2.0 * (d.squaredNorm() + a * h * h) < 0.25 * skin_ * skin_) return infinity;
-    const double b = d.dot(v);
-    const double c = std::min(0.0, d.squaredNorm() - 0.25 * skin_ * skin_);
-    const double root = std::sqrt(b * b - a * c);
-    return b > 0.0 ? -c / (b + root) : (root - b) / a;
+    return edbd::list_exit_time(kin_[i].position - list_centre_[i], kin_[i].velocity, 0.5 * skin_, horizon_ - now_);
   }
 
   // Contact time of i (at now_, position ri) and j; infinity if not before `deadline`.

@@ -75,4 +75,18 @@ inline double predict_growing_collision_before(const Vec3& dr, const Vec3& dv, d
   return c / (-b + std::sqrt(disc));
 }
 
+// Neighbour-list exit: the smallest tau > 0 with |d + v tau| = radius for a particle at d from its
+// list centre (|d| <= radius), moving with v: the positive root of A tau^2 + 2 B tau + C = 0 with
+// C <= 0, written without cancellation. Infinity if v = 0, or (cheap bound, no square root) if it
+// stays inside for the next `horizon`: (|d| + |v| h)^2 <= 2 (d^2 + v^2 h^2) < radius^2.
+inline double list_exit_time(const Vec3& d, const Vec3& v, double radius, double horizon) {
+  const double a = v.squaredNorm();
+  if (a == 0.0) return infinity;
+  if (2.0 * (d.squaredNorm() + a * horizon * horizon) < radius * radius) return infinity;
+  const double b = d.dot(v);
+  const double c = std::min(0.0, d.squaredNorm() - radius * radius);
+  const double root = std::sqrt(b * b - a * c);
+  return b > 0.0 ? -c / (b + root) : (root - b) / a;
+}
+
 }  // namespace edbd

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/prediction.hpp"
 #include "core/random.hpp"
 #include "core/random_batch.hpp"
 #include "core/rotation.hpp"
@@ -313,19 +314,7 @@ void Simulation::rebuild_list(uint32_t i) {
 // ---------------------------------------------------------------- prediction
 
 double Simulation::list_exit_time(uint32_t i) const {
-  // Smallest tau > 0 with |d + v tau| = skin/2, d = r_i - c_i (|d| <= skin/2): the positive
-  // root of A tau^2 + 2 B tau + C = 0 with C <= 0, written without cancellation.
-  const Vec3 d = kin_[i].position - list_centre_[i];
-  const Vec3& v = kin_[i].velocity;
-  const double a = v.squaredNorm();
-  if (a == 0.0) return infinity;
-  // Cheap exit before the horizon: (|d| + |v| h)^2 <= 2 (d^2 + v^2 h^2) < (skin/2)^2.
-  const double h = horizon_ - now_;
-  if (2.0 * (d.squaredNorm() + a * h * h) < 0.25 * skin_ * skin_) return infinity;
-  const double b = d.dot(v);
-  const double c = std::min(0.0, d.squaredNorm() - 0.25 * skin_ * skin_);
-  const double root = std::sqrt(b * b - a * c);
-  return b > 0.0 ? -c / (b + root) : (root - b) / a;
+  return edbd::list_exit_time(kin_[i].position - list_centre_[i], kin_[i].velocity, 0.5 * skin_, horizon_ - now_);
 }
 
 void Simulation::predict(uint32_t i) {

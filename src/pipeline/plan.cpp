@@ -110,9 +110,12 @@ StageWork stage_work(const cli::Config& c) {
   w.init_particles = n;
   if (c.init.method == cli::InitMethod::compress) {
     const double start = std::min(c.system.packing_fraction, c.init.compress_initial_packing_fraction);
-    // The shrink steps close the closest gap, which shrinks as contacts grow: the work grows
-    // with the integral of the contact value over the compression.
-    w.init_compression = n * theory::cs_contact_value_integral(start, c.system.packing_fraction);
+    // Growth compression (core/growth_compression.hpp): each sphere collides at the Enskog rate,
+    // proportional to phi g(sigma) / sigma, for the time d(sigma) / rate that a growth by
+    // d(sigma) = sigma d(phi) / (3 phi) takes: its collisions are N times the integral of the
+    // contact value over the compression's phi range, over the growth rate.
+    w.init_compression = n * theory::cs_contact_value_integral(start, c.system.packing_fraction) /
+                         c.init.compress_growth_rate;
   }
   // Equilibration: Newtonian elastic (or the production dynamics) until the MSD criterion.
   const cli::EquilibrateConfig& eq = c.equilibrate;

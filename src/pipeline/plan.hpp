@@ -25,7 +25,7 @@ struct PointParameters {
 struct StageWork {
   double produce_duration = 0;       // produce.duration (the segments' ends are fractions of it)
   double init_particles = 0;         // N
-  double init_compression = 0;       // N times the integral of g_CS over the compression's phi range
+  double init_compression = 0;       // N times the integral of g_CS over the compression's phi range, over the growth rate
   double equilibrate_time = 0;       // estimated equilibration time (until the MSD criterion)
   double equilibrate_events = 0;     // collisions (and redraws) of it, N per particle rate
   double produce_events = 0;         // collisions and redraws of the production run
