@@ -37,6 +37,31 @@ studies:
   rough_phi_series:
     parameters: {system.radius: 0.5, dynamics.rule: coulomb, dynamics.friction: 0.5, produce.duration: 500, produce.observable_interval: 10}
     vary: {system.packing_fraction: [0.03, 0.1, 0.2, 0.29, 0.4, 0.45, 0.494]}
+  # Time-stepping Brownian dynamics (src/bd, docs/physics.md sec. 8) of pseudo hard spheres (Mie 50/49,
+  # radii = half the B_2 diameter, so phi is phi_eff) along the smooth series, from the same
+  # equilibrated states: the independent reference of Fig. 4.16 (dt = 1e-5 sigma^2/D_0).
+  bd_pseudo_hard_sphere:
+    parameters: {system.radius: 0.5, dynamics.rule: smooth, dynamics.method: brownian-dynamics, dynamics.bd_time_step: 0.002, produce.duration: 500, produce.observable_interval: 10}
+    vary: {system.packing_fraction: [0.03, 0.1, 0.2, 0.29, 0.4, 0.45, 0.494]}
+  # Tomilov et al.'s model (J. Chem. Phys. 137, 014503 (2012)), simulated here by the same engine in
+  # their units (m, s; kT = m = 1): radius 3e-7 m, D_0 = kT dt_t/(2m) = 7.17e-13 m^2/s (dt_r = 0.3 dt_t),
+  # inverse power law n = 12 with sigma = 2a, epsilon = kT, cut at 2.5 sigma (ASSUMPTIONS: their sigma,
+  # epsilon and cutoff are not known here); dt = 1e-4 sigma^2/D_0, runs of 10 sigma^2/D_0.
+  tomilov_soft_spheres:
+    parameters:
+      system.radius: 3.0e-7
+      dynamics.dt_t: 1.434e-12
+      dynamics.dt_r: 4.302e-13
+      dynamics.method: brownian-dynamics
+      dynamics.bd_potential: inverse-power-law
+      dynamics.bd_exponent: 12
+      dynamics.bd_time_step: 5.0e-5
+      equilibrate.dynamics: production
+      equilibrate.max_time: 20.0
+      equilibrate.check_interval: 0.25
+      produce.duration: 5.0
+      produce.observable_interval: 0.1
+    vary: {system.packing_fraction: [0.001, 0.2, 0.5]}
   # Newtonian friction series at phi = 0.494, initial kT = 1/3 (Figs. 4.7-4.10): the thesis's rule ...
   newtonian_thesis_rule:
     parameters: &newtonian

@@ -35,6 +35,27 @@ studies:
   rough_phi_series:
     parameters: {system.radius: 0.5, dynamics.rule: coulomb, dynamics.friction: 0.5, produce.duration: 50, produce.observable_interval: 1}
     vary: {system.packing_fraction: [0.1, 0.3, 0.45]}
+  # Time-stepping Brownian dynamics (src/bd) of pseudo hard spheres from the smooth series' state (Fig. 4.16).
+  bd_pseudo_hard_sphere:
+    parameters: {system.radius: 0.5, dynamics.rule: smooth, dynamics.method: brownian-dynamics, dynamics.bd_time_step: 0.002, produce.duration: 50, produce.observable_interval: 1}
+    vary: {system.packing_fraction: [0.1]}
+  # Tomilov et al.'s model (inverse power law n = 12) simulated here in their units (config/config.yaml).
+  tomilov_soft_spheres:
+    parameters:
+      system.radius: 3.0e-7
+      dynamics.dt_t: 1.434e-12
+      dynamics.dt_r: 4.302e-13
+      dynamics.method: brownian-dynamics
+      dynamics.bd_potential: inverse-power-law
+      dynamics.bd_exponent: 12
+      dynamics.bd_time_step: 5.0e-5
+      equilibrate.dynamics: production
+      equilibrate.max_time: 20.0
+      equilibrate.check_interval: 0.25
+      equilibrate.min_msd_sigma2: 1.0
+      produce.duration: 0.5
+      produce.observable_interval: 0.025
+    vary: {system.packing_fraction: [0.2]}
   # Newtonian friction series at phi = 0.494, initial kT = 1/3 (Figs. 4.7-4.10): the thesis's rule ...
   newtonian_thesis_rule:
     parameters: &newtonian

@@ -2,7 +2,8 @@
 # seconds and its peak memory (MB) as constant + sum of coefficient x work, the work being what
 # edbd-config reports for the job's point (src/pipeline/plan.cpp): particles N; compression N times
 # the integral of the Carnahan-Starling contact value over the compression's phi range; events
-# the Enskog collisions plus Brownian redraws; frame_particles frames written or read times N (times
+# the Enskog collisions plus Brownian redraws (event-driven); particle_steps N times the steps of
+# time-stepping Brownian dynamics (dynamics.method brownian-dynamics); frame_particles frames written or read times N (times
 # the ensemble for an analysis); structure the structure frames times (N + FFT grid points) (times
 # the ensemble). theory:<curve> entries are single curves, theory all of them. Fitted (least
 # relative error, coefficients >= 0) on the measured jobs of workflow/cost_measurements.csv
@@ -29,6 +30,7 @@ jobs:
     seconds:
       constant: 0.0906
       events: 7.359e-07
+      particle_steps: 1.0e-07
     mem_mb:
       constant: 18.86
       particles: 0.0
@@ -46,6 +48,7 @@ jobs:
     seconds:
       constant: 0.3216
       events: 1.002e-07
+      particle_steps: 1.0e-07
       frame_particles: 0.0
     mem_mb:
       constant: 25.06

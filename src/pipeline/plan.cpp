@@ -9,6 +9,7 @@
 #include "base/number_text.hpp"
 #include "cli/stage_parameters.hpp"
 #include "pipeline/stages.hpp"
+#include "theory/free_brownian.hpp"
 #include "theory/hard_sphere_theory.hpp"
 
 namespace edbd::pipeline {
@@ -116,17 +117,32 @@ StageWork stage_work(const cli::Config& c) {
   }
   // Equilibration: Newtonian elastic (or the production dynamics) until the MSD criterion.
   const cli::EquilibrateConfig& eq = c.equilibrate;
-  const double d_enskog =
-      theory::enskog_self_diffusion_cs(c.system.packing_fraction, sigma, c.system.kT, c.system.mass);
-  const double t_msd = eq.min_msd_sigma2 * sigma * sigma / (6.0 * d_enskog);
+  const bool time_stepping = c.dynamics.method == cli::DynamicsMethod::brownian_dynamics;
+  const bool production_equilibration = eq.dynamics == cli::EquilibrationDynamics::production;
+  // Diffusion of the equilibration: Enskog's (Newtonian), or for time-stepping Brownian dynamics
+  // D_0 = kT dt_t / (2 m) times the dilute limit 1 - 2 phi, at least 0.1 D_0 (a cost estimate only).
+  const double d_brownian = theory::edbd_translational_diffusion(c.system.kT, c.system.mass, c.dynamics.dt_t) *
+                            std::max(0.1, 1.0 - 2.0 * c.system.packing_fraction);
+  const double d_equilibrate =
+      time_stepping && production_equilibration
+          ? d_brownian
+          : theory::enskog_self_diffusion_cs(c.system.packing_fraction, sigma, c.system.kT, c.system.mass);
+  const double t_msd = eq.min_msd_sigma2 * sigma * sigma / (6.0 * d_equilibrate);
   w.equilibrate_time = std::min(eq.max_time, eq.check_interval * std::max(1.0, std::ceil(t_msd / eq.check_interval)));
-  const double eq_rate = eq.dynamics == cli::EquilibrationDynamics::production
-                             ? event_rate(c)
-                             : theory::enskog_collision_frequency_cs(c.system.packing_fraction, sigma,
-                                                                     c.system.kT, c.system.mass);
-  w.equilibrate_events = n * w.equilibrate_time * eq_rate;
+  if (time_stepping && production_equilibration) {
+    w.equilibrate_particle_steps = n * std::ceil(w.equilibrate_time / c.dynamics.bd_time_step);
+  } else {
+    const double eq_rate = production_equilibration
+                               ? event_rate(c)
+                               : theory::enskog_collision_frequency_cs(c.system.packing_fraction, sigma,
+                                                                       c.system.kT, c.system.mass);
+    w.equilibrate_events = n * w.equilibrate_time * eq_rate;
+  }
   const double frames = static_cast<double>(production_frame_times(c.produce, 0.0).size());
-  w.produce_events = n * c.produce.duration * event_rate(c);
+  if (time_stepping)
+    w.produce_particle_steps = n * std::ceil(c.produce.duration / c.dynamics.bd_time_step);
+  else
+    w.produce_events = n * c.produce.duration * event_rate(c);
   w.produce_frame_particles = n * frames;
   w.analyse_frame_particles = n * frames;
   const double grid = static_cast<double>(c.analyse.fft_grid);
@@ -152,7 +168,9 @@ void write_plans_json(std::ostream& out, const std::vector<PointPlan>& plans) {
         << ", \"init_compression\": " << json_number(w.init_compression)
         << ", \"equilibrate_time\": " << json_number(w.equilibrate_time)
         << ", \"equilibrate_events\": " << json_number(w.equilibrate_events)
+        << ", \"equilibrate_particle_steps\": " << json_number(w.equilibrate_particle_steps)
         << ", \"produce_events\": " << json_number(w.produce_events)
+        << ", \"produce_particle_steps\": " << json_number(w.produce_particle_steps)
         << ", \"produce_frame_particles\": " << json_number(w.produce_frame_particles)
         << ", \"analyse_frame_particles\": " << json_number(w.analyse_frame_particles)
         << ", \"analyse_structure\": " << json_number(w.analyse_structure) << "}}";

@@ -53,7 +53,7 @@ FIGURES = {
     "fig4_16_translational_diffusion": dict(
         script="fig_diffusion.py",
         studies=["smooth_phi_series"],
-        optional=["rough_phi_series"],
+        optional=["rough_phi_series", "bd_pseudo_hard_sphere", "tomilov_soft_spheres"],
         theory=["diffusion"],
         kind="translational",
     ),

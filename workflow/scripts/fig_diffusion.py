@@ -1,6 +1,12 @@
 """Figs. 4.16-4.20: D_t (long and short time) and D_r against phi, normalised by the free values,
 with the low-density limit, van Blaaderen's formulas, the thesis's quoted numbers and any
-reference curves in the reference folder (snakemake.params.kind: translational | rotational)."""
+reference curves in the reference folder (snakemake.params.kind: translational | rotational).
+The translational figure also draws the time-stepping Brownian dynamics (docs/physics.md sec. 8)
+of pseudo hard spheres along the smooth series' packing fractions (study bd_pseudo_hard_sphere)
+and of Tomilov et al.'s soft-sphere model (study tomilov_soft_spheres), and its caption closes
+with the two methods' D_t,long/D_0 side by side at every phi."""
+import math
+
 import numpy as np
 
 from edbd_figures import Figure, STANDARD_KEYS, common_parameters, grid
@@ -28,6 +34,55 @@ for study, name, marker in series:
     else:
         v = np.array([p.scalar("D_r_over_Dr0") for p in points])
         a.errorbar(phi, v[:, 0], yerr=v[:, 1], fmt=marker + "-", label=f"EDBD, {label}")
+# Time-stepping Brownian dynamics (src/bd): the pseudo hard spheres along the smooth series and
+# Tomilov et al.'s soft spheres, simulated here (never their data).
+bd_series = [
+    ("bd_pseudo_hard_sphere", "D", "BD, pseudo hard spheres (Mie 50/49, phi_eff from B_2)"),
+    ("tomilov_soft_spheres", "^", "Tomilov et al.'s model (inverse power law n = 12), simulated here"),
+]
+notes = []
+if kind == "translational":
+    for study, marker, name in bd_series:
+        points = sorted(F.points(study), key=lambda p: float(p.param("system.packing_fraction")))
+        if not points:
+            continue
+        everything += points
+        phi = np.array([float(p.param("system.packing_fraction")) for p in points])
+        v = np.array([p.scalar("D_t_long_over_D0") for p in points])
+        dt = {f"{float(p.param('dynamics.bd_time_step')) * p.D0 / p.sigma ** 2:.2g}" for p in points}
+        a.errorbar(phi, v[:, 0], yerr=v[:, 1], fmt=marker + "--", mfc="none",
+                   label=f"{name}, long-time, dt = {'/'.join(sorted(dt))} sigma^2/D_0")
+    smooth = {round(float(p.param("system.packing_fraction")), 9): p for p in F.points("smooth_phi_series")}
+    bd = {round(float(p.param("system.packing_fraction")), 9): p for p in F.points("bd_pseudo_hard_sphere")}
+    common = sorted(set(smooth) & set(bd))
+    if common:
+        notes.append("D_t,long/D_0 of the two methods side by side (error: the jackknife standard error over the "
+                     "independent systems; z = difference / combined standard error):")
+        notes.append("  phi    event-driven (hard spheres)   Brownian dynamics (pseudo hard spheres)   dt D_0/sigma^2   z")
+        for phi0 in common:
+            (e, se), (b, sb) = smooth[phi0].scalar("D_t_long_over_D0"), bd[phi0].scalar("D_t_long_over_D0")
+            z = (b - e) / math.hypot(se, sb) if math.hypot(se, sb) > 0 else math.nan
+            step = float(bd[phi0].param("dynamics.bd_time_step")) * bd[phi0].D0 / bd[phi0].sigma ** 2
+            notes.append(f"  {phi0:<6g} {e:.4f} +- {se:.4f}               {b:.4f} +- {sb:.4f}"
+                         f"                        {step:.3g}          {z:+.1f}")
+    tomilov = sorted(F.points("tomilov_soft_spheres"), key=lambda p: float(p.param("system.packing_fraction")))
+    if tomilov:
+        p0 = tomilov[0]
+        notes.append(
+            "Tomilov et al.'s model as simulated here: inverse power law epsilon (sigma/r)^n, n = "
+            f"{p0.param('dynamics.bd_exponent')}, epsilon = {p0.param('dynamics.bd_epsilon_over_kT')} kT, "
+            f"sigma = 2 a, cut and shifted at {p0.param('dynamics.bd_cutoff')} sigma (sigma, epsilon and the cutoff "
+            "are ASSUMPTIONS: Tomilov et al.'s values are not known here), in their units: a = "
+            f"{p0.param('system.radius')} m, D_0 = {p0.D0:.4g} m^2/s (kT dt_t/(2m)), packing fractions from a: "
+            + ", ".join(f"phi = {float(p.param('system.packing_fraction')):g}: "
+                        f"{p.scalar('D_t_long_over_D0')[0]:.4f} +- {p.scalar('D_t_long_over_D0')[1]:.4f}"
+                        for p in tomilov) + ".")
+        F.cite("Tomilov et al.'s model: A. Tomilov et al., J. Chem. Phys. 137, 014503 (2012), as described in "
+               "docs/references.md sec. 1 (radius 3e-7 m, D_free 7.17e-13 m^2/s, phi = 0.001, 0.2, 0.5), re-simulated "
+               "by src/bd (docs/physics.md sec. 8); not their data")
+    if bd:
+        F.cite("pseudo hard sphere: Jover et al., J. Chem. Phys. 137, 144505 (2012), effective diameter from B_2 "
+               "(Baez et al. 2018), docs/references.md sec. 5")
 theory = F.global_theory("diffusion")
 if kind == "translational":
     a.plot(theory["packing_fraction"], theory["dilute_limit"], "k:", label=r"dilute limit $1 - 2\phi$")
@@ -59,6 +114,9 @@ F.save(fig, f"{kind} diffusion against phi",
        ("Long-time (fit of the MSD's last decade) and short-time (first redraw intervals) translational diffusion "
         "coefficients, normalised by D_0 = kT dt_t/(2m)," if kind == "translational" else
         "Rotational diffusion coefficient from the decay of <P_2>, normalised by D_r,0 = kT dt_r/(2I),")
-       + " for smooth and rough (Coulomb) Brownian hard spheres without hydrodynamic interactions.",
+       + " for smooth and rough (Coulomb) Brownian hard spheres without hydrodynamic interactions"
+       + (" (event-driven), and from time-stepping Brownian dynamics (Leimkuhler-Matthews) of pseudo hard spheres "
+          "and of Tomilov et al.'s soft-sphere model (their units; D_0 = kT dt_t/(2m) is the same free diffusion "
+          "coefficient in both methods)." if kind == "translational" else "."),
        common_parameters(everything, ["system.n_particles", "system.radius", "dynamics.dt_t", "dynamics.dt_r",
-                                      "produce.duration"]), F.absent())
+                                      "produce.duration"]), [*F.absent(), *notes])
