@@ -3,7 +3,10 @@
 # edbd-config reports for the job's point (src/pipeline/plan.cpp): particles N; compression N times
 # the integral of the Carnahan-Starling contact value over the compression's phi range; events
 # the Enskog collisions plus Brownian redraws (event-driven); particle_steps N times the steps of
-# time-stepping Brownian dynamics (dynamics.method brownian-dynamics); frame_particles frames written or read times N (times
+# time-stepping Brownian dynamics (dynamics.method brownian-dynamics), pair_steps those times the
+# Verlet-list partners per particle (set by hand from measured BD jobs: N = 256 pseudo hard spheres
+# at phi = 0.1 and 0.45, inverse power law (cutoff 2.5) at phi = 0.2 (N = 108) and 0.5 (N = 500),
+# each within a factor 1.6; refit when such jobs are recorded); frame_particles frames written or read times N (times
 # the ensemble for an analysis); structure the structure frames times (N + FFT grid points) (times
 # the ensemble). theory:<curve> entries are single curves, theory all of them. Fitted (least
 # relative error, coefficients >= 0) on the measured jobs of workflow/cost_measurements.csv
@@ -30,7 +33,8 @@ jobs:
     seconds:
       constant: 0.0906
       events: 7.359e-07
-      particle_steps: 1.0e-07
+      particle_steps: 7.5e-08
+      pair_steps: 1.5e-08
     mem_mb:
       constant: 18.86
       particles: 0.0
@@ -48,7 +52,8 @@ jobs:
     seconds:
       constant: 0.3216
       events: 1.002e-07
-      particle_steps: 1.0e-07
+      particle_steps: 7.5e-08
+      pair_steps: 1.5e-08
       frame_particles: 0.0
     mem_mb:
       constant: 25.06

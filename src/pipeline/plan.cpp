@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "base/number_text.hpp"
+#include "bd/pair_potential.hpp"
 #include "cli/stage_parameters.hpp"
 #include "pipeline/stages.hpp"
 #include "theory/free_brownian.hpp"
@@ -129,8 +130,18 @@ StageWork stage_work(const cli::Config& c) {
           : theory::enskog_self_diffusion_cs(c.system.packing_fraction, sigma, c.system.kT, c.system.mass);
   const double t_msd = eq.min_msd_sigma2 * sigma * sigma / (6.0 * d_equilibrate);
   w.equilibrate_time = std::min(eq.max_time, eq.check_interval * std::max(1.0, std::ceil(t_msd / eq.check_interval)));
+  // Time-stepping Brownian dynamics: each step costs a constant per particle plus one force
+  // evaluation per Verlet-list partner (half list: phi (r_list/a)^3 / 2 partners per particle,
+  // r_list = (interaction range + skin) sigma, sigma = 2 a; the pseudo hard sphere's sigma/d_eff
+  // = 1.0001 is ignored).
+  const double range = c.dynamics.bd_potential == cli::BdPotential::pseudo_hard_sphere
+                           ? bd::PseudoHardSphere::cutoff
+                           : c.dynamics.bd_cutoff;
+  const double list_over_a = 2.0 * (range + c.dynamics.neighbour_skin);
+  const double partners = 0.5 * c.system.packing_fraction * list_over_a * list_over_a * list_over_a;
   if (time_stepping && production_equilibration) {
     w.equilibrate_particle_steps = n * std::ceil(w.equilibrate_time / c.dynamics.bd_time_step);
+    w.equilibrate_pair_steps = partners * w.equilibrate_particle_steps;
   } else {
     const double eq_rate = production_equilibration
                                ? event_rate(c)
@@ -139,10 +150,12 @@ StageWork stage_work(const cli::Config& c) {
     w.equilibrate_events = n * w.equilibrate_time * eq_rate;
   }
   const double frames = static_cast<double>(production_frame_times(c.produce, 0.0).size());
-  if (time_stepping)
+  if (time_stepping) {
     w.produce_particle_steps = n * std::ceil(c.produce.duration / c.dynamics.bd_time_step);
-  else
+    w.produce_pair_steps = partners * w.produce_particle_steps;
+  } else {
     w.produce_events = n * c.produce.duration * event_rate(c);
+  }
   w.produce_frame_particles = n * frames;
   w.analyse_frame_particles = n * frames;
   const double grid = static_cast<double>(c.analyse.fft_grid);
@@ -169,8 +182,10 @@ void write_plans_json(std::ostream& out, const std::vector<PointPlan>& plans) {
         << ", \"equilibrate_time\": " << json_number(w.equilibrate_time)
         << ", \"equilibrate_events\": " << json_number(w.equilibrate_events)
         << ", \"equilibrate_particle_steps\": " << json_number(w.equilibrate_particle_steps)
+        << ", \"equilibrate_pair_steps\": " << json_number(w.equilibrate_pair_steps)
         << ", \"produce_events\": " << json_number(w.produce_events)
         << ", \"produce_particle_steps\": " << json_number(w.produce_particle_steps)
+        << ", \"produce_pair_steps\": " << json_number(w.produce_pair_steps)
         << ", \"produce_frame_particles\": " << json_number(w.produce_frame_particles)
         << ", \"analyse_frame_particles\": " << json_number(w.analyse_frame_particles)
         << ", \"analyse_structure\": " << json_number(w.analyse_structure) << "}}";

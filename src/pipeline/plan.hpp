@@ -29,8 +29,10 @@ struct StageWork {
   double equilibrate_time = 0;       // estimated equilibration time (until the MSD criterion)
   double equilibrate_events = 0;     // collisions (and redraws) of it, N per particle rate
   double equilibrate_particle_steps = 0;  // brownian-dynamics equilibration: N times its steps
+  double equilibrate_pair_steps = 0;      // ... times the Verlet-list partners per particle
   double produce_events = 0;         // collisions and redraws of the production run (event-driven)
   double produce_particle_steps = 0;  // brownian-dynamics production: N duration / bd_time_step
+  double produce_pair_steps = 0;      // ... times the Verlet-list partners per particle
   double produce_frame_particles = 0;  // frames written times N
   double analyse_frame_particles = 0;  // frames read times N (MSD, F_s, <P_l> over lags)
   double analyse_structure = 0;        // structure frames times (N + FFT grid points)

@@ -1,6 +1,6 @@
 """The workflow's cost model: the one-core seconds and the memory of each job, linear in the work
 edbd-config reports for its point (src/pipeline/plan.hpp StageWork: N, the compression's
-contact-value integral, collisions and redraws, the particle steps of time-stepping Brownian dynamics,
+contact-value integral, collisions and redraws, the particle steps and pair-force steps of time-stepping Brownian dynamics,
 frames times N, structure frames), with coefficients calibrated on measured job logs
 (workflow/cost_model.yaml, written by workflow/scripts/calibrate_cost.py).
 
@@ -16,8 +16,8 @@ import yaml
 # features() below); every rule also has a constant term.
 SECONDS_FEATURES = {
     "init": ["particles", "compression"],
-    "equilibrate": ["events", "particle_steps"],
-    "produce": ["events", "particle_steps", "frame_particles"],
+    "equilibrate": ["events", "particle_steps", "pair_steps"],
+    "produce": ["events", "particle_steps", "pair_steps", "frame_particles"],
     "analyse": ["frame_particles", "structure"],
     "theory": [],
 }
@@ -38,12 +38,13 @@ def features(stage, work, ensemble=1, fraction=1.0):
         return {"particles": work["init_particles"], "compression": work["init_compression"]}
     if stage == "equilibrate":
         return {"particles": work["init_particles"], "events": work["equilibrate_events"],
-                "particle_steps": work["equilibrate_particle_steps"]}
+                "particle_steps": work["equilibrate_particle_steps"], "pair_steps": work["equilibrate_pair_steps"]}
     if stage == "produce":
         return {
             "particles": work["init_particles"],
             "events": fraction * work["produce_events"],
             "particle_steps": fraction * work["produce_particle_steps"],
+            "pair_steps": fraction * work["produce_pair_steps"],
             "frame_particles": fraction * work["produce_frame_particles"],
         }
     if stage == "analyse":
