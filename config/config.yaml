@@ -1,6 +1,7 @@
-# edbd workflow: the quick default configuration (`snakemake -j2`, about 10 minutes on 2 cores).
-# About 0.3 CPU hours of edbd jobs by the cost model (workflow/cost_model.yaml), production 0.22 h
-# (a full run measured 730 CPU s); the model was fitted on 90 of its 269 jobs (484 CPU s measured).
+# edbd workflow: the quick default configuration (`snakemake -j2`, about 14 minutes on 2 cores).
+# About 0.44 CPU hours of edbd jobs by the cost model (workflow/cost_model.yaml), production 0.32 h,
+# 0.12 h of it the time-stepping Brownian dynamics studies (before them a full run measured 730 CPU s);
+# the model was fitted on 90 of its 269 event-driven jobs (484 CPU s measured).
 # Small ensembles and short runs of every study of the thesis's chapter 4; config/paper.yaml has the
 # paper-scale version, config/tiny.yaml the few-minute CI version. Schema and meaning of each field:
 # workflow/schemas/config.schema.yaml. edbd parameters ("section.key") are documented by

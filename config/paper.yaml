@@ -1,7 +1,8 @@
 # edbd workflow: the paper-scale configuration (`snakemake --profile workflow/profiles/slurm
 # --configfile config/paper.yaml`): the thesis's N = 1372, eight independent systems per state point
-# and runs of tens of tau_t, every study of config/config.yaml. About 11 CPU hours by the cost model
-# (workflow/cost_model.yaml; the quick config's measured jobs scale to it), 10.6 of them production;
+# and runs of tens of tau_t, every study of config/config.yaml. About 17 CPU hours by the cost model
+# (workflow/cost_model.yaml; the quick config's measured jobs scale to it), 15.8 of them production
+# (5.5 of them the time-stepping Brownian dynamics studies);
 # meant for a cluster: production is split into 4 checkpointed segments per run (batch wall-time
 # limits). Schema and meaning of each field: workflow/schemas/config.schema.yaml. edbd parameters
 # ("section.key") are documented by `build/src/tools/edbd-init --print-config`. Adding a value to a

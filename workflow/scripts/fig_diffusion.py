@@ -14,7 +14,7 @@ from edbd_figures import Figure, STANDARD_KEYS, common_parameters, grid
 F = Figure(snakemake)  # noqa: F821
 kind = snakemake.params.kind  # noqa: F821
 series = [("smooth_phi_series", "smooth", "o"), ("rough_phi_series", "rough", "s")]
-fig, ax = grid(1, 1, width=5.5, height=4.2)
+fig, ax = grid(1, 1, width=10, height=4.2)
 a = ax[0, 0]
 everything = []
 for study, name, marker in series:
@@ -51,7 +51,7 @@ if kind == "translational":
         v = np.array([p.scalar("D_t_long_over_D0") for p in points])
         dt = {f"{float(p.param('dynamics.bd_time_step')) * p.D0 / p.sigma ** 2:.2g}" for p in points}
         a.errorbar(phi, v[:, 0], yerr=v[:, 1], fmt=marker + "--", mfc="none",
-                   label=f"{name}, long-time, dt = {'/'.join(sorted(dt))} sigma^2/D_0")
+                   label=f"{name}, long-time, " + r"$\Delta t$ = " + "/".join(sorted(dt)) + r" $\sigma^2/D_0$")
     smooth = {round(float(p.param("system.packing_fraction")), 9): p for p in F.points("smooth_phi_series")}
     bd = {round(float(p.param("system.packing_fraction")), 9): p for p in F.points("bd_pseudo_hard_sphere")}
     common = sorted(set(smooth) & set(bd))
@@ -109,7 +109,7 @@ else:
     F.reference_curves(a, "D_r_over_Dr0", x_quantity="packing_fraction")
     a.set(ylabel=r"$D_r / D_{r,0}$")
 a.set(xlabel=r"packing fraction $\phi$", xlim=(0, 0.52), title=f"{kind} diffusion against packing fraction")
-a.legend(fontsize=6)
+a.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.02, 1.0))
 F.save(fig, f"{kind} diffusion against phi",
        ("Long-time (fit of the MSD's last decade) and short-time (first redraw intervals) translational diffusion "
         "coefficients, normalised by D_0 = kT dt_t/(2m)," if kind == "translational" else
