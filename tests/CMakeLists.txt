@@ -9,7 +9,9 @@ target_link_libraries(edbd_catch_main PUBLIC Catch2::Catch2)
 # Every TEST_CASE of `target` becomes its own CTest test "<prefix>: <name>"; those tagged [slow]
 # (more than about 10 s on an idle machine) get the CTest label "slow", so that `ctest -LE slow`
 # is the quick loop (docs/architecture.md, Conventions). Catch2 2 has no tags-as-labels: the
-# tagged and untagged tests are discovered apart.
+# tagged and untagged tests are discovered apart. Catch2 2 has no SKIP either: a test that cannot
+# run here (e.g. it needs to mount a tmpfs) says WARN("skipped: <why>") and returns, which CTest
+# reports as skipped.
 function(edbd_discover_tests target prefix timeout sources)
   set(slow FALSE)
   foreach(source ${sources})
@@ -19,11 +21,13 @@ function(edbd_discover_tests target prefix timeout sources)
     endif()
   endforeach()
   if(slow)
-    catch_discover_tests(${target} TEST_PREFIX "${prefix}: " TEST_SPEC "~[slow]" PROPERTIES TIMEOUT ${timeout})
+    catch_discover_tests(${target} TEST_PREFIX "${prefix}: " TEST_SPEC "~[slow]"
+                         PROPERTIES TIMEOUT ${timeout} SKIP_REGULAR_EXPRESSION "skipped: ")
     catch_discover_tests(${target} TEST_PREFIX "${prefix}: " TEST_SPEC "[slow]"
-                         PROPERTIES TIMEOUT ${timeout} LABELS slow)
+                         PROPERTIES TIMEOUT ${timeout} LABELS slow SKIP_REGULAR_EXPRESSION "skipped: ")
   else()
-    catch_discover_tests(${target} TEST_PREFIX "${prefix}: " PROPERTIES TIMEOUT ${timeout})
+    catch_discover_tests(${target} TEST_PREFIX "${prefix}: "
+                         PROPERTIES TIMEOUT ${timeout} SKIP_REGULAR_EXPRESSION "skipped: ")
   endif()
 endfunction()
 

@@ -41,7 +41,7 @@ void check_output_writable(const std::filesystem::path& final_path) {
   if (fd < 0) {
     const int err = errno;
     if (err != EEXIST)
-      throw IoError(name + ": cannot write in directory " + dir.string() + ": " + std::strerror(err));
+      throw IoError(name + ": cannot write in directory " + dir.string() + describe_os_error(err, final_path));
   } else {
     ::close(fd);
   }
@@ -80,21 +80,47 @@ AtomicOutputFile::~AtomicOutputFile() {
 }
 
 void AtomicOutputFile::commit() {
+  sync();
+  rename_into_place();
+}
+
+void AtomicOutputFile::sync() const {
   if (committed_) throw IoError(final_.string() + ": already committed");
   const int fd = ::open(temporary_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw IoError(final_.string() + ": nothing was written (temporary " + temporary_.string() + " missing)");
   const bool synced = ::fsync(fd) == 0;
   const int sync_err = errno;
   ::close(fd);
-  if (!synced) throw IoError(final_.string() + ": cannot sync to disk: " + std::strerror(sync_err));
+  if (!synced) throw IoError(final_.string() + ": cannot sync to disk" + describe_os_error(sync_err, final_));
+}
+
+void AtomicOutputFile::rename_into_place() {
+  if (committed_) throw IoError(final_.string() + ": already committed");
   if (::rename(temporary_.c_str(), final_.c_str()) != 0)
-    throw IoError(final_.string() + ": cannot rename the temporary into place: " + std::strerror(errno));
+    throw IoError(final_.string() + ": cannot rename the temporary into place" + describe_os_error(errno, final_));
   committed_ = true;
   const int dfd = ::open(directory_of(final_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     ::fsync(dfd);  // make the rename durable; failure here cannot damage anything
     ::close(dfd);
   }
+}
+
+void write_text_file(const std::filesystem::path& path, const std::string& text, const std::string& display_name) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(display_name + ": cannot create" + describe_os_error(errno, path));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      ::close(fd);
+      throw IoError(display_name + ": cannot write" + describe_os_error(err, path));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) throw IoError(display_name + ": cannot write" + describe_os_error(errno, path));
 }
 
 }  // namespace edbd::io

@@ -73,9 +73,10 @@ std::size_t trajectory_size(const H5File& f) {
   return static_cast<std::size_t>(dims[1]);
 }
 
-// Reads frame `frame` of a [F][inner...] dataset.
+// Reads frames [first, first + count) of a [F][inner...] dataset.
 template <class T>
-std::vector<T> read_frame(const H5File& f, const std::string& path, std::size_t frame, const Dims& inner) {
+std::vector<T> read_rows(const H5File& f, const std::string& path, std::size_t first, std::size_t count,
+                         const Dims& inner) {
   DatasetId d = f.open_dataset(path);
   DataspaceId fspace(H5Dget_space(d.get()));
   const int rank = fspace ? H5Sget_simple_extent_ndims(fspace.get()) : -1;
@@ -84,18 +85,44 @@ std::vector<T> read_frame(const H5File& f, const std::string& path, std::size_t 
   Dims want{dims.empty() ? 0 : dims[0]};
   want.insert(want.end(), inner.begin(), inner.end());
   if (dims != want) f.fail("dataset " + path, "shape " + shape_string(dims) + ", expected [F]" + shape_string(inner));
-  if (frame >= dims[0]) f.fail("dataset " + path, "no frame " + std::to_string(frame));
-  Dims start(dims.size(), 0), count = dims;
-  start[0] = frame;
-  count[0] = 1;
-  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
-  DataspaceId mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
-  hsize_t n = 1;
+  if (first + count > dims[0]) f.fail("dataset " + path, "no frame " + std::to_string(first + count - 1));
+  hsize_t n = count;
   for (hsize_t c : inner) n *= c;
   std::vector<T> out(static_cast<std::size_t>(n));
-  if (n > 0 && H5Dread(d.get(), native_type<T>(), mspace.get(), fspace.get(), H5P_DEFAULT, out.data()) < 0)
+  if (n == 0) return out;
+  Dims start(dims.size(), 0), shape = dims;
+  start[0] = first;
+  shape[0] = count;
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, shape.data(), nullptr);
+  DataspaceId mspace(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
+  if (H5Dread(d.get(), native_type<T>(), mspace.get(), fspace.get(), H5P_DEFAULT, out.data()) < 0)
     f.fail("dataset " + path, "unreadable (truncated or corrupt file?)");
   return out;
+}
+
+// The first `count` frames.
+template <class T>
+std::vector<T> read_rows(const H5File& f, const std::string& path, std::size_t count, const Dims& inner) {
+  return read_rows<T>(f, path, 0, count, inner);
+}
+
+// Reads frame `frame` of a [F][inner...] dataset.
+template <class T>
+std::vector<T> read_frame(const H5File& f, const std::string& path, std::size_t frame, const Dims& inner) {
+  return read_rows<T>(f, path, frame, 1, inner);
+}
+
+// Reads frame `frame` of an element's value, step and time (a readability check; see
+// check_h5md_frames).
+void check_element_frame(const H5File& f, const Element& e, hid_t value_type, const Dims& inner, std::size_t frame) {
+  if (e.frames() <= frame) f.fail("group " + e.group, "has " + std::to_string(e.frames()) + " frames, needs " +
+                                                          std::to_string(frame + 1));
+  if (value_type == H5T_NATIVE_INT32)
+    (void)read_frame<int32_t>(f, e.group + "/value", frame, inner);
+  else
+    (void)read_frame<double>(f, e.group + "/value", frame, inner);
+  (void)read_frame<int64_t>(f, e.group + "/step", frame, {});
+  (void)read_frame<double>(f, e.group + "/time", frame, {});
 }
 
 }  // namespace
@@ -114,6 +141,16 @@ struct H5mdWriter::Impl {
     std::vector<Element*> all{&edges, &position, &image, &velocity, &orientation};
     for (auto& [name, e] : observables) all.push_back(&e);
     return all;
+  }
+  // Frame `frame` of every element reads back (check_h5md_frames).
+  void check_frame(std::size_t frame) const {
+    const hsize_t N = n;
+    check_element_frame(file, edges, H5T_NATIVE_DOUBLE, {3, 3}, frame);
+    check_element_frame(file, position, H5T_NATIVE_DOUBLE, {N, 3}, frame);
+    check_element_frame(file, image, H5T_NATIVE_INT32, {N, 3}, frame);
+    check_element_frame(file, velocity, H5T_NATIVE_DOUBLE, {N, 3}, frame);
+    check_element_frame(file, orientation, H5T_NATIVE_DOUBLE, {N, 4}, frame);
+    for (const auto& [name, e] : observables) check_element_frame(file, e, H5T_NATIVE_DOUBLE, {}, frame);
   }
 };
 
@@ -190,8 +227,10 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, const H5mdSetup& setup
   impl_ = std::move(impl);
 }
 
-H5mdWriter H5mdWriter::reopen(const std::filesystem::path& path, std::size_t keep_frames, std::string display_name) {
-  auto impl = std::make_unique<Impl>(H5File::open(path, H5File::Mode::read_write, std::move(display_name)));
+// Opens the elements of a trajectory written by H5mdWriter and checks that its first `keep_frames`
+// frames are there and the last of them reads back.
+std::unique_ptr<H5mdWriter::Impl> H5mdWriter::open_existing(H5File file, std::size_t keep_frames) {
+  auto impl = std::make_unique<Impl>(std::move(file));
   const H5File& f = impl->file;
   check_trajectory_format(f);
   const std::size_t n = trajectory_size(f);
@@ -214,6 +253,22 @@ H5mdWriter H5mdWriter::reopen(const std::filesystem::path& path, std::size_t kee
   for (Element* e : impl->elements()) complete = std::min(complete, e->frames());
   if (keep_frames > complete)
     f.fail("has " + std::to_string(complete) + " complete frames, cannot keep " + std::to_string(keep_frames));
+  if (keep_frames > 0) impl->check_frame(keep_frames - 1);
+  return impl;
+}
+
+void H5mdWriter::check_continuable(const std::filesystem::path& path, std::size_t frames) {
+  (void)open_existing(H5File::open(path, H5File::Mode::read_only), frames);
+}
+
+void check_h5md_frames(const std::filesystem::path& path, std::size_t frames) {
+  H5mdWriter::check_continuable(path, frames);
+}
+
+H5mdWriter H5mdWriter::reopen(const std::filesystem::path& path, std::size_t keep_frames, std::string display_name) {
+  std::unique_ptr<Impl> impl =
+      open_existing(H5File::open(path, H5File::Mode::read_write, std::move(display_name)), keep_frames);
+  const H5File& f = impl->file;
   for (Element* e : impl->elements()) e->resize(keep_frames);
   impl->frames = keep_frames;
   f.flush();
@@ -300,7 +355,9 @@ H5mdReader::H5mdReader(H5mdReader&&) noexcept = default;
 H5mdReader& H5mdReader::operator=(H5mdReader&&) noexcept = default;
 H5mdReader::~H5mdReader() = default;
 
-H5mdReader::H5mdReader(const std::filesystem::path& path)
+H5mdReader::H5mdReader(const std::filesystem::path& path) : H5mdReader(path, ~std::size_t{0}) {}
+
+H5mdReader::H5mdReader(const std::filesystem::path& path, std::size_t max_frames)
     : impl_(std::make_unique<Impl>(H5File::open(path, H5File::Mode::read_only))) {
   Impl& m = *impl_;
   const H5File& f = m.file;
@@ -321,14 +378,10 @@ H5mdReader::H5mdReader(const std::filesystem::path& path)
   count(traj + "/velocity", {N, 3});
   count(traj + "/orientation", {N, 4});
   for (const std::string& name : f.members("/observables")) count("/observables/" + name, {});
-  m.frames = static_cast<std::size_t>(complete);
-  std::vector<hsize_t> dims;
-  m.times = f.read_dataset_any<double>(traj + "/position/time", dims);
-  m.times.resize(m.frames);
-  m.steps = f.read_dataset_any<int64_t>(traj + "/position/step", dims);
-  m.steps.resize(m.frames);
-  m.edges = f.read_dataset_any<double>(traj + "/box/edges/value", dims);
-  m.edges.resize(9 * m.frames);
+  m.frames = std::min(static_cast<std::size_t>(complete), max_frames);
+  m.times = read_rows<double>(f, traj + "/position/time", m.frames, {});
+  m.steps = read_rows<int64_t>(f, traj + "/position/step", m.frames, {});
+  m.edges = read_rows<double>(f, traj + "/box/edges/value", m.frames, {3, 3});
   m.species = f.read_dataset<int32_t>(traj + "/species", {N});
   m.radius = f.read_dataset<double>(traj + "/radius", {N});
   m.mass = f.read_dataset<double>(traj + "/mass", {N});
@@ -392,14 +445,50 @@ std::vector<Quat> H5mdReader::orientations(std::size_t frame) const {
 std::vector<std::string> H5mdReader::observable_names() const { return impl_->file.members("/observables"); }
 
 std::vector<double> H5mdReader::observable(const std::string& name) const {
-  std::vector<hsize_t> dims;
-  std::vector<double> v = impl_->file.read_dataset_any<double>("/observables/" + name + "/value", dims);
-  v.resize(std::min(v.size(), impl_->frames));
-  return v;
+  return read_rows<double>(impl_->file, "/observables/" + name + "/value", impl_->frames, {});
 }
 
 Provenance H5mdReader::provenance() const { return read_provenance(impl_->file, "/provenance"); }
 
 std::size_t h5md_frame_count(const std::filesystem::path& path) { return H5mdReader(path).frames(); }
+
+void copy_h5md_frames(const std::filesystem::path& from, const std::filesystem::path& to, std::size_t frames) {
+  const H5mdReader in(from, frames);
+  if (in.frames() < frames)
+    throw IoError(from.string() + ": has " + std::to_string(in.frames()) + " complete frames, cannot recover " +
+                  std::to_string(frames));
+  H5mdSetup setup;
+  setup.species = in.species();
+  setup.radius = in.radius();
+  setup.mass = in.mass();
+  setup.provenance = in.provenance();
+  std::map<std::string, std::vector<double>> series;
+  for (const std::string& name : in.observable_names()) {
+    series[name] = in.observable(name);
+    if (std::find(standard_observables.begin(), standard_observables.end(), name) == standard_observables.end())
+      setup.extra_observables.push_back(name);
+  }
+  H5mdWriter out(to, setup, from.string());
+  for (std::size_t k = 0; k < frames; ++k) {
+    const auto position = in.positions(k);
+    const auto image = in.images(k);
+    const auto velocity = in.velocities(k);
+    const auto orientation = in.orientations(k);
+    H5mdFrame f;
+    f.step = in.steps()[k];
+    f.time = in.times()[k];
+    f.box_edge = in.box_edge(k);
+    f.position = position;
+    f.image = image;
+    f.velocity = velocity;
+    f.orientation = orientation;
+    f.translational_kinetic_energy = series.at("translational_kinetic_energy")[k];
+    f.rotational_kinetic_energy = series.at("rotational_kinetic_energy")[k];
+    f.compressibility_factor = series.at("compressibility_factor")[k];
+    for (const std::string& name : setup.extra_observables) f.extra_observables[name] = series.at(name)[k];
+    out.write_frame(f);
+  }
+  out.close();
+}
 
 }  // namespace edbd::io

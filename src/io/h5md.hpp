@@ -80,6 +80,8 @@ class H5mdWriter {
   // have at least that many complete ones) and appends after them.
   static H5mdWriter reopen(const std::filesystem::path& path, std::size_t keep_frames,
                            std::string display_name = {});
+  // check_h5md_frames (below).
+  static void check_continuable(const std::filesystem::path& path, std::size_t frames);
   H5mdWriter(H5mdWriter&&) noexcept;
   H5mdWriter& operator=(H5mdWriter&&) noexcept;
   ~H5mdWriter();  // closes silently; use close() to see errors
@@ -93,15 +95,30 @@ class H5mdWriter {
  private:
   struct Impl;
   explicit H5mdWriter(std::unique_ptr<Impl> impl);
+  static std::unique_ptr<Impl> open_existing(H5File file, std::size_t keep_frames);
   std::unique_ptr<Impl> impl_;
 };
 
 // Number of complete frames of an H5MD file written by H5mdWriter (the minimum over elements).
 std::size_t h5md_frame_count(const std::filesystem::path& path);
 
+// Throws IoError (naming the file and the dataset) unless the H5MD file written by H5mdWriter can
+// be continued after its first `frames` frames: it opens, every element has that many frames, and
+// the last of them (value, step and time of every element) reads back. Frames after them may be
+// damaged (a write that failed on a full disk, a killed run): H5mdWriter::reopen drops them.
+void check_h5md_frames(const std::filesystem::path& path, std::size_t frames);
+
+// Writes a new trajectory `to` (truncating) holding the first `frames` frames of `from`, bit for
+// bit, with its particles, observables and provenance; reads nothing of `from` after them. The
+// recovery of a partial trajectory damaged after its last checkpoint.
+void copy_h5md_frames(const std::filesystem::path& from, const std::filesystem::path& to, std::size_t frames);
+
 class H5mdReader {
  public:
   explicit H5mdReader(const std::filesystem::path& path);
+  // Only the first `max_frames` frames (those of a checkpoint): nothing after them is read, so
+  // they may be damaged.
+  H5mdReader(const std::filesystem::path& path, std::size_t max_frames);
   H5mdReader(H5mdReader&&) noexcept;
   H5mdReader& operator=(H5mdReader&&) noexcept;
   ~H5mdReader();

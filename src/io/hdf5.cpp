@@ -1,6 +1,11 @@
 #include "io/hdf5.hpp"
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <numeric>
 
 namespace edbd::io {
@@ -40,6 +45,30 @@ herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
   return 0;
 }
 
+// See silence_hdf5_errors(): before any other HDF5 call, so at static initialisation of this library.
+const bool no_hdf5_exit_handler = [] {
+  H5dont_atexit();
+  return true;
+}();
+
+// The first "errno = <n>" in the descriptions of HDF5's current error stack (its file drivers
+// report failed system calls so), or 0.
+herr_t find_errno(unsigned, const H5E_error2_t* error, void* data) {
+  int& found = *static_cast<int*>(data);
+  if (found != 0 || error == nullptr || error->desc == nullptr) return 0;
+  const char* at = std::strstr(error->desc, "errno = ");
+  int value = 0;
+  if (at != nullptr && std::sscanf(at, "errno = %d", &value) == 1 && value > 0) found = value;
+  return 0;
+}
+
+std::string byte_text(unsigned long long bytes) {
+  if (bytes < 10 * 1024ULL) return std::to_string(bytes) + " bytes";
+  if (bytes < 10 * 1024ULL * 1024) return std::to_string(bytes / 1024) + " KiB";
+  if (bytes < 10 * 1024ULL * 1024 * 1024) return std::to_string(bytes / (1024 * 1024)) + " MiB";
+  return std::to_string(bytes / (1024ULL * 1024 * 1024)) + " GiB";
+}
+
 PropListId file_access_list() {
   PropListId fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
@@ -50,7 +79,32 @@ PropListId file_access_list() {
 
 }  // namespace
 
-void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void silence_hdf5_errors() {
+  (void)no_hdf5_exit_handler;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+std::string describe_os_error(int err, const std::filesystem::path& file) {
+  std::string text = std::string(": ") + std::strerror(err);
+  if (err != ENOSPC && err != EDQUOT) return text;
+  std::filesystem::path dir = file.parent_path();
+  if (dir.empty()) dir = ".";
+  struct statvfs fs {};
+  if (::statvfs(dir.c_str(), &fs) == 0) {
+    const unsigned long long unit = fs.f_frsize ? fs.f_frsize : fs.f_bsize;
+    text += " (disk full: the file system of " + dir.string() + " has " + byte_text(fs.f_bavail * unit) +
+            " free of " + byte_text(fs.f_blocks * unit) + ")";
+  } else {
+    text += " (disk full: the file system of " + dir.string() + ")";
+  }
+  return text;
+}
+
+std::string hdf5_os_error(const std::filesystem::path& file) {
+  int err = 0;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, find_errno, &err);
+  return err != 0 ? describe_os_error(err, file) : std::string();
+}
 
 std::string shape_string(const std::vector<hsize_t>& dims) {
   if (dims.empty()) return "scalar";
@@ -68,8 +122,8 @@ H5File H5File::create(const std::filesystem::path& path, std::string display_nam
   if (display_name.empty()) display_name = path.string();
   PropListId fapl = file_access_list();
   FileId id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
-  if (!id) throw IoError(display_name + ": cannot create HDF5 file");
-  return H5File(std::move(id), std::move(display_name), true);
+  if (!id) throw IoError(display_name + ": cannot create HDF5 file" + hdf5_os_error(path));
+  return H5File(std::move(id), std::move(display_name), path, true);
 }
 
 H5File H5File::open(const std::filesystem::path& path, Mode mode, std::string display_name) {
@@ -91,22 +145,31 @@ H5File H5File::open(const std::filesystem::path& path, Mode mode, std::string di
     }
     throw IoError(display_name + ": not an HDF5 file or truncated (cannot open)");
   }
-  return H5File(std::move(id), std::move(display_name), mode == Mode::read_write);
+  return H5File(std::move(id), std::move(display_name), path, mode == Mode::read_write);
 }
 
 void H5File::flush() const {
-  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail("cannot flush to disk (disk full?)");
+  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail_write("cannot flush to disk");
 }
 
 void H5File::close() {
   if (!file_) return;
-  if (!file_.reset()) throw IoError(name_ + ": error while closing (disk full?)");
+  if (!file_.reset()) fail_write("error while closing");
 }
 
 void H5File::fail(const std::string& object, const std::string& what) const {
   throw IoError(name_ + ": " + object + ": " + what);
 }
 void H5File::fail(const std::string& what) const { throw IoError(name_ + ": " + what); }
+
+void H5File::fail_write(const std::string& object, const std::string& what) const {
+  const std::string cause = hdf5_os_error(path_);
+  fail(object, what + (cause.empty() ? std::string(" (disk full?)") : cause));
+}
+void H5File::fail_write(const std::string& what) const {
+  const std::string cause = hdf5_os_error(path_);
+  fail(what + (cause.empty() ? std::string(" (disk full?)") : cause));
+}
 
 bool H5File::exists(const std::string& path) const {
   if (path.empty() || path == "/") return true;
@@ -132,7 +195,7 @@ bool H5File::is_group(const std::string& path) const {
 
 GroupId H5File::create_group(const std::string& path) const {
   GroupId g(H5Gcreate2(file_.get(), path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  if (!g) fail(object_label("group", path), "cannot create");
+  if (!g) fail(object_label("group", path), "cannot create" + hdf5_os_error(path_));
   return g;
 }
 
@@ -185,8 +248,8 @@ void H5File::write_attribute_raw(const std::string& object, const std::string& n
   DataspaceId space = make_space(dims);
   AttributeId a(H5Acreate_by_name(file_.get(), object.c_str(), name.c_str(), type, space.get(), H5P_DEFAULT,
                                   H5P_DEFAULT, H5P_DEFAULT));
-  if (!a) fail(object, "cannot create attribute '" + name + "'");
-  if (H5Awrite(a.get(), type, data) < 0) fail(object, "cannot write attribute '" + name + "'");
+  if (!a) fail(object, "cannot create attribute '" + name + "'" + hdf5_os_error(path_));
+  if (H5Awrite(a.get(), type, data) < 0) fail_write(object, "cannot write attribute '" + name + "'");
 }
 
 void H5File::read_attribute_raw(const std::string& object, const std::string& name, hid_t type,
@@ -264,9 +327,9 @@ void H5File::write_dataset_raw(const std::string& path, hid_t type, const std::v
   if (exists(path) && H5Ldelete(file_.get(), path.c_str(), H5P_DEFAULT) < 0) fail(label, "cannot replace");
   DataspaceId space = make_space(dims);
   DatasetId d(H5Dcreate2(file_.get(), path.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  if (!d) fail(label, "cannot create");
+  if (!d) fail(label, "cannot create" + hdf5_os_error(path_));
   if (product(dims) > 0 && H5Dwrite(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    fail(label, "cannot write (disk full?)");
+    fail_write(label, "cannot write");
 }
 
 void H5File::read_dataset_raw(const std::string& path, hid_t type, bool integer, std::vector<hsize_t>& dims,
@@ -365,7 +428,7 @@ ExtendibleDataset ExtendibleDataset::create(const H5File& file, const std::strin
   PropListId dcpl(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
   e.dataset_ = DatasetId(H5Dcreate2(file.id(), path.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
-  if (!e.dataset_) file.fail("dataset " + path, "cannot create");
+  if (!e.dataset_) file.fail("dataset " + path, "cannot create" + hdf5_os_error(file.path()));
   return e;
 }
 
@@ -397,7 +460,7 @@ ExtendibleDataset ExtendibleDataset::open(const H5File& file, const std::string&
 void ExtendibleDataset::append(const void* data) {
   std::vector<hsize_t> dims{frames_ + 1};
   dims.insert(dims.end(), inner_.begin(), inner_.end());
-  if (H5Dset_extent(dataset_.get(), dims.data()) < 0) file_->fail("dataset " + path_, "cannot extend");
+  if (H5Dset_extent(dataset_.get(), dims.data()) < 0) file_->fail_write("dataset " + path_, "cannot extend");
   DataspaceId fspace(H5Dget_space(dataset_.get()));
   std::vector<hsize_t> start(dims.size(), 0), count = dims;
   start[0] = frames_;
@@ -405,14 +468,14 @@ void ExtendibleDataset::append(const void* data) {
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   DataspaceId mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
   if (H5Dwrite(dataset_.get(), type_, mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0)
-    file_->fail("dataset " + path_, "cannot write frame " + std::to_string(frames_) + " (disk full?)");
+    file_->fail_write("dataset " + path_, "cannot write frame " + std::to_string(frames_));
   ++frames_;
 }
 
 void ExtendibleDataset::resize(hsize_t frames) {
   std::vector<hsize_t> dims{frames};
   dims.insert(dims.end(), inner_.begin(), inner_.end());
-  if (H5Dset_extent(dataset_.get(), dims.data()) < 0) file_->fail("dataset " + path_, "cannot resize");
+  if (H5Dset_extent(dataset_.get(), dims.data()) < 0) file_->fail_write("dataset " + path_, "cannot resize");
   frames_ = frames;
 }
 

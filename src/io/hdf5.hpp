@@ -24,7 +24,22 @@ class IoError : public std::runtime_error {
 };
 
 // Turns off HDF5's printing of its error stack to stderr (idempotent; called by every open).
+// HDF5's exit handler is never installed (H5dont_atexit, at static initialisation): HDF5 1.10 frees
+// a file whose close failed (e.g. on a full disk) but keeps its id, and its exit handler then closes
+// that file again and crashes (SIGSEGV in H5F__close_cb <- H5_term_library). Every file of edbd is
+// closed by its owner (FileId), so the handler has nothing to do.
 void silence_hdf5_errors();
+
+// The operating system's reason for the HDF5 call that just failed, from HDF5's error stack
+// ("errno = 28" of its file driver) as describe_os_error() words it (": No space left on device
+// (disk full: the file system of <dir> has 0 bytes free of 512 KiB)"), or "" when the stack names
+// none. `file` is
+// the file written (its directory is the one whose space is reported).
+std::string hdf5_os_error(const std::filesystem::path& file);
+
+// ": <strerror(err)>", and for a full disk or quota (ENOSPC, EDQUOT) the file system of `file`
+// with its free and total bytes.
+std::string describe_os_error(int err, const std::filesystem::path& file);
 
 // Owner of one HDF5 id, closed with Close on destruction. Move-only.
 template <herr_t (*Close)(hid_t)>
@@ -92,6 +107,7 @@ class H5File {
 
   hid_t id() const { return file_.get(); }
   const std::string& name() const { return name_; }
+  const std::filesystem::path& path() const { return path_; }  // the file on disk
   bool writable() const { return writable_; }
   void flush() const;  // H5Fflush of the whole file
   void close();        // closes and reports errors (the destructor closes silently)
@@ -99,6 +115,10 @@ class H5File {
   // Throws IoError("<file>: <object>: <what>").
   [[noreturn]] void fail(const std::string& object, const std::string& what) const;
   [[noreturn]] void fail(const std::string& what) const;
+  // For a failed write, flush or close: fail(object, what + hdf5_os_error(path())), where `what`
+  // is e.g. "cannot write"; "(disk full?)" is appended when HDF5 names no reason.
+  [[noreturn]] void fail_write(const std::string& object, const std::string& what) const;
+  [[noreturn]] void fail_write(const std::string& what) const;
 
   bool exists(const std::string& path) const;  // every link on the path exists
   GroupId create_group(const std::string& path) const;
@@ -133,8 +153,8 @@ class H5File {
   template <class T> std::vector<T> read_dataset_any(const std::string& path, std::vector<hsize_t>& dims) const;
 
  private:
-  H5File(FileId file, std::string name, bool writable)
-      : file_(std::move(file)), name_(std::move(name)), writable_(writable) {}
+  H5File(FileId file, std::string name, std::filesystem::path path, bool writable)
+      : file_(std::move(file)), name_(std::move(name)), path_(std::move(path)), writable_(writable) {}
   AttributeId open_attribute(const std::string& object, const std::string& name) const;
   void write_attribute_raw(const std::string& object, const std::string& name, hid_t type,
                            const std::vector<hsize_t>& dims, const void* data) const;
@@ -148,6 +168,7 @@ class H5File {
 
   FileId file_;
   std::string name_;
+  std::filesystem::path path_;
   bool writable_ = false;
 };
 

@@ -68,7 +68,7 @@ OutputLock::OutputLock(const std::filesystem::path& output, const std::string& p
   for (int attempt = 0; attempt < 100; ++attempt) {
     const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0)
-      throw IoError(name + ": cannot create the lock file " + path_.string() + ": " + std::strerror(errno));
+      throw IoError(name + ": cannot create the lock file " + path_.string() + describe_os_error(errno, path_));
     int error = 0;
     if (!lock_exclusively(fd, error)) {
       ::close(fd);
@@ -88,7 +88,7 @@ OutputLock::OutputLock(const std::filesystem::path& output, const std::string& p
       const int err = errno;
       ::unlink(path_.c_str());
       ::close(fd);
-      throw IoError(name + ": cannot write the lock file " + path_.string() + ": " + std::strerror(err));
+      throw IoError(name + ": cannot write the lock file " + path_.string() + describe_os_error(err, path_));
     }
     fd_ = fd;
     return;

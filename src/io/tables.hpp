@@ -21,4 +21,10 @@ struct ScalarResult {
 void write_results_file(const std::filesystem::path& path, const std::vector<Table>& tables,
                         const std::map<std::string, ScalarResult>& scalars, const Provenance& provenance);
 
+// The results file and one CSV per table (csv_paths[i] for tables[i]), all or none
+// (write_all_atomically): a failure (a full disk) leaves every file as it was.
+void write_results_and_csvs(const std::filesystem::path& path, const std::vector<Table>& tables,
+                            const std::map<std::string, ScalarResult>& scalars, const Provenance& provenance,
+                            const std::vector<std::filesystem::path>& csv_paths);
+
 }  // namespace edbd::io

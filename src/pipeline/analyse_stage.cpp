@@ -234,12 +234,14 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
       scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0};
     }
   }
-  io::write_results_file(invocation.output, tables, scalars, provenance(invocation));
+  std::vector<std::filesystem::path> csvs;
   for (const Table& t : tables) {
     if (std::find(table_names.begin(), table_names.end(), t.name) == table_names.end())
       throw std::logic_error("analysis table '" + t.name + "' missing from table_names");
-    io::write_csv(csv_path(invocation.output, t.name), t);
+    csvs.push_back(csv_path(invocation.output, t.name));
   }
+  // All or none (a full disk): never a results file without its tables, or old tables beside it.
+  io::write_results_and_csvs(invocation.output, tables, scalars, provenance(invocation), csvs);
   for (const auto& [name, s] : scalars) invocation.log() << "  " << name << " = " << s.value << " +- " << s.error << "\n";
   invocation.log() << invocation.program << ": wrote " << invocation.output << " and "
                    << csv_path(invocation.output, "*").string() << " (" << systems.size() << " system(s))\n";
