@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/version.hpp"
+#include "io/value_checks.hpp"
 
 namespace edbd::io {
 
@@ -96,7 +97,7 @@ std::vector<T> read_rows(const H5File& f, const std::string& path, std::size_t f
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, shape.data(), nullptr);
   DataspaceId mspace(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
   if (H5Dread(d.get(), native_type<T>(), mspace.get(), fspace.get(), H5P_DEFAULT, out.data()) < 0)
-    f.fail("dataset " + path, "unreadable (truncated or corrupt file?)");
+    f.fail("dataset " + path, hdf5_read_failure());
   return out;
 }
 
@@ -382,6 +383,15 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, std::size_t max_frames
   m.times = read_rows<double>(f, traj + "/position/time", m.frames, {});
   m.steps = read_rows<int64_t>(f, traj + "/position/step", m.frames, {});
   m.edges = read_rows<double>(f, traj + "/box/edges/value", m.frames, {3, 3});
+  for (std::size_t k = 0; k < m.frames; ++k) {
+    const std::string at = "frame " + std::to_string(k) + ": ";
+    if (!std::isfinite(m.times[k])) f.fail("dataset " + traj + "/position/time", at + "time is not finite");
+    if (k > 0 && m.times[k] < m.times[k - 1])
+      f.fail("dataset " + traj + "/position/time", at + "time " + format_real(m.times[k]) + " before the previous frame's");
+    const double L = m.edges[9 * k];
+    if (!(L > 0.0) || !std::isfinite(L))
+      f.fail("dataset " + traj + "/box/edges/value", at + "box edge " + format_real(L) + " is not positive and finite");
+  }
   m.species = f.read_dataset<int32_t>(traj + "/species", {N});
   m.radius = f.read_dataset<double>(traj + "/radius", {N});
   m.mass = f.read_dataset<double>(traj + "/mass", {N});
@@ -406,9 +416,25 @@ static std::vector<Vec3> to_vec3(const std::vector<double>& flat) {
   return out;
 }
 
+// Rejects the first implausible value of a frame (io/value_checks.hpp).
+template <class T, class Check>
+void check_values(const H5File& f, const std::string& dataset, std::size_t frame, const std::vector<T>& values,
+                  Check&& check) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::string problem = check(values[i]);
+    if (!problem.empty())
+      f.fail("dataset " + dataset, "frame " + std::to_string(frame) + ", particle " + std::to_string(i) + ": " +
+                                       problem + " (damaged file?)");
+  }
+}
+
 std::vector<Vec3> H5mdReader::positions(std::size_t frame) const {
-  if (frame >= impl_->frames) impl_->file.fail("dataset " + traj + "/position/value", "no frame " + std::to_string(frame));
-  return to_vec3(read_frame<double>(impl_->file, traj + "/position/value", frame, {impl_->n, 3}));
+  const std::string dataset = traj + "/position/value";
+  if (frame >= impl_->frames) impl_->file.fail("dataset " + dataset, "no frame " + std::to_string(frame));
+  std::vector<Vec3> r = to_vec3(read_frame<double>(impl_->file, dataset, frame, {impl_->n, 3}));
+  const double L = box_edge(frame);
+  check_values(impl_->file, dataset, frame, r, [&](const Vec3& x) { return implausible_position(x, L); });
+  return r;
 }
 
 std::vector<std::array<int32_t, 3>> H5mdReader::images(std::size_t frame) const {
@@ -430,7 +456,10 @@ std::vector<Vec3> H5mdReader::unwrapped_positions(std::size_t frame) const {
 
 std::vector<Vec3> H5mdReader::velocities(std::size_t frame) const {
   if (frame >= impl_->frames) impl_->file.fail("dataset " + traj + "/velocity/value", "no frame " + std::to_string(frame));
-  return to_vec3(read_frame<double>(impl_->file, traj + "/velocity/value", frame, {impl_->n, 3}));
+  std::vector<Vec3> v = to_vec3(read_frame<double>(impl_->file, traj + "/velocity/value", frame, {impl_->n, 3}));
+  check_values(impl_->file, traj + "/velocity/value", frame, v,
+               [](const Vec3& x) { return implausible_vector(x, "velocity"); });
+  return v;
 }
 
 std::vector<Quat> H5mdReader::orientations(std::size_t frame) const {
@@ -439,13 +468,32 @@ std::vector<Quat> H5mdReader::orientations(std::size_t frame) const {
   const std::vector<double> q = read_frame<double>(impl_->file, traj + "/orientation/value", frame, {impl_->n, 4});
   std::vector<Quat> out(impl_->n);
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = Quat(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+  check_values(impl_->file, traj + "/orientation/value", frame, out, implausible_orientation);
   return out;
 }
 
 std::vector<std::string> H5mdReader::observable_names() const { return impl_->file.members("/observables"); }
 
 std::vector<double> H5mdReader::observable(const std::string& name) const {
-  return read_rows<double>(impl_->file, "/observables/" + name + "/value", impl_->frames, {});
+  const std::string dataset = "/observables/" + name + "/value";
+  std::vector<double> v = read_rows<double>(impl_->file, dataset, impl_->frames, {});
+  const std::string problem = implausible_observable(name, v);
+  if (!problem.empty()) impl_->file.fail("dataset " + dataset, problem + " (damaged file?)");
+  return v;
+}
+
+std::string implausible_observable(const std::string& name, const std::vector<double>& values) {
+  const bool energy = name == "translational_kinetic_energy" || name == "rotational_kinetic_energy";
+  const bool all_nan = !values.empty() && std::all_of(values.begin(), values.end(), [](double x) { return std::isnan(x); });
+  if (energy && all_nan) return {};  // overdamped dynamics: no velocities
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const double x = values[k];
+    const std::string at = "frame " + std::to_string(k) + ": ";
+    if (name == "compressibility_factor" && k == 0 && std::isnan(x)) continue;  // no time span yet
+    if (!std::isfinite(x)) return at + "value " + format_real(x) + " is not finite";
+    if ((energy || name == "collisions") && x < 0.0) return at + "value " + format_real(x) + " is negative";
+  }
+  return {};
 }
 
 Provenance H5mdReader::provenance() const { return read_provenance(impl_->file, "/provenance"); }

@@ -26,6 +26,8 @@
 // are none and MDAnalysis must be told convert_units=False.
 // The file is flushed after every frame: a killed run leaves a readable file with every frame
 // completed before the kill.
+// Every array carries HDF5's Fletcher-32 checksum (damaged bytes are a read error naming the
+// dataset); readers also reject values no run writes (see H5mdReader and implausible_observable).
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -99,6 +101,12 @@ class H5mdWriter {
   std::unique_ptr<Impl> impl_;
 };
 
+// What is impossible in an observable's series, or "". NaN has a meaning in two places only: the
+// kinetic energies of overdamped dynamics (NaN in every frame: no velocities) and the
+// compressibility factor of the first frame (no time span yet); every other value is finite, and
+// kinetic energies and collision counts are >= 0. H5mdReader::observable rejects the rest.
+std::string implausible_observable(const std::string& name, const std::vector<double>& values);
+
 // Number of complete frames of an H5MD file written by H5mdWriter (the minimum over elements).
 std::size_t h5md_frame_count(const std::filesystem::path& path);
 
@@ -128,6 +136,8 @@ class H5mdReader {
   const std::vector<double>& times() const;
   const std::vector<int64_t>& steps() const;
   double box_edge(std::size_t frame) const;
+  // Frames are checked as they are read: non-finite values, positions far outside the box and
+  // orientations that are not unit quaternions are an IoError naming dataset, frame and particle.
   std::vector<Vec3> positions(std::size_t frame) const;  // folded
   std::vector<std::array<int32_t, 3>> images(std::size_t frame) const;
   std::vector<Vec3> unwrapped_positions(std::size_t frame) const;  // position + image * L
@@ -137,7 +147,8 @@ class H5mdReader {
   const std::vector<double>& radius() const;
   const std::vector<double>& mass() const;
   std::vector<std::string> observable_names() const;
-  std::vector<double> observable(const std::string& name) const;  // first frames() values
+  // First frames() values; an implausible series (implausible_observable) is an IoError.
+  std::vector<double> observable(const std::string& name) const;
   Provenance provenance() const;
 
  private:

@@ -62,6 +62,23 @@ herr_t find_errno(unsigned, const H5E_error2_t* error, void* data) {
   return 0;
 }
 
+// True if HDF5's current error stack reports a failed checksum (Fletcher-32 of a chunk, or of a
+// metadata block).
+herr_t find_checksum(unsigned, const H5E_error2_t* error, void* data) {
+  if (error != nullptr && error->desc != nullptr &&
+      (std::strstr(error->desc, "checksum") != nullptr || std::strstr(error->desc, "Fletcher") != nullptr))
+    *static_cast<bool*>(data) = true;
+  return 0;
+}
+
+// What a failed read says: a checksum mismatch is corruption, anything else perhaps truncation.
+std::string read_failure() {
+  bool checksum = false;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, find_checksum, &checksum);
+  return checksum ? "corrupt data (its Fletcher-32 checksum does not match: the file was damaged)"
+                  : "unreadable (truncated or corrupt file?)";
+}
+
 std::string byte_text(unsigned long long bytes) {
   if (bytes < 10 * 1024ULL) return std::to_string(bytes) + " bytes";
   if (bytes < 10 * 1024ULL * 1024) return std::to_string(bytes / 1024) + " KiB";
@@ -78,6 +95,8 @@ PropListId file_access_list() {
 }
 
 }  // namespace
+
+std::string hdf5_read_failure() { return read_failure(); }
 
 void silence_hdf5_errors() {
   (void)no_hdf5_exit_handler;
@@ -326,7 +345,17 @@ void H5File::write_dataset_raw(const std::string& path, hid_t type, const std::v
   const std::string label = object_label("dataset", path);
   if (exists(path) && H5Ldelete(file_.get(), path.c_str(), H5P_DEFAULT) < 0) fail(label, "cannot replace");
   DataspaceId space = make_space(dims);
-  DatasetId d(H5Dcreate2(file_.get(), path.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  // Arrays carry HDF5's Fletcher-32 checksum, which needs chunks: one chunk of at most about 1 MiB
+  // rows (scalars, empty arrays and strings stay contiguous, without a checksum).
+  PropListId dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  if (!dims.empty() && product(dims) > 0 && H5Tis_variable_str(type) <= 0) {
+    std::vector<hsize_t> chunk = dims;
+    const hsize_t row = product(dims) / dims[0] * H5Tget_size(type);
+    chunk[0] = std::clamp<hsize_t>((hsize_t{1} << 20) / std::max<hsize_t>(row, 1), 1, dims[0]);
+    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_fletcher32(dcpl.get());
+  }
+  DatasetId d(H5Dcreate2(file_.get(), path.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
   if (!d) fail(label, "cannot create" + hdf5_os_error(path_));
   if (product(dims) > 0 && H5Dwrite(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail_write(label, "cannot write");
@@ -348,8 +377,7 @@ void H5File::read_dataset_raw(const std::string& path, hid_t type, bool integer,
     fail(label, "shape " + shape_string(dims) + ", expected " + shape_string(*expected));
   const hsize_t n = product(dims);
   buffer.assign(static_cast<std::size_t>(n) * element_size, '\0');
-  if (n > 0 && H5Dread(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
-    fail(label, "unreadable (truncated or corrupt file?)");
+  if (n > 0 && H5Dread(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0) fail(label, read_failure());
 }
 
 void H5File::write_string_dataset(const std::string& path, const std::string& value) const {
@@ -427,6 +455,7 @@ ExtendibleDataset ExtendibleDataset::create(const H5File& file, const std::strin
   DataspaceId space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()));
   PropListId dcpl(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+  H5Pset_fletcher32(dcpl.get());  // a damaged chunk is a read error, not wrong numbers
   e.dataset_ = DatasetId(H5Dcreate2(file.id(), path.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
   if (!e.dataset_) file.fail("dataset " + path, "cannot create" + hdf5_os_error(file.path()));
   return e;

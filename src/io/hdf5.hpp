@@ -37,6 +37,10 @@ void silence_hdf5_errors();
 // the file written (its directory is the one whose space is reported).
 std::string hdf5_os_error(const std::filesystem::path& file);
 
+// What a failed H5Dread means, from HDF5's error stack: "corrupt data (its Fletcher-32 checksum
+// does not match: ...)" or "unreadable (truncated or corrupt file?)".
+std::string hdf5_read_failure();
+
 // ": <strerror(err)>", and for a full disk or quota (ENOSPC, EDQUOT) the file system of `file`
 // with its free and total bytes.
 std::string describe_os_error(int err, const std::filesystem::path& file);
@@ -143,7 +147,8 @@ class H5File {
   std::string read_string_attribute(const std::string& object, const std::string& name) const;
   std::vector<std::string> read_string_array_attribute(const std::string& object, const std::string& name) const;
 
-  // Fixed-size datasets (contiguous). dims may contain zeros.
+  // Fixed-size datasets; arrays are chunked with a Fletcher-32 checksum (scalars, strings and
+  // empty arrays are contiguous). dims may contain zeros.
   template <class T> void write_dataset(const std::string& path, const T* data, const std::vector<hsize_t>& dims) const;
   void write_string_dataset(const std::string& path, const std::string& value) const;
   std::string read_string_dataset(const std::string& path) const;
@@ -178,7 +183,8 @@ void write_array(const H5File& file, const std::string& path, std::span<const do
 double read_scalar(const H5File& file, const std::string& path);
 std::vector<double> read_array(const H5File& file, const std::string& path);
 
-// A dataset extendible along its first dimension (frames), chunked, for time series.
+// A dataset extendible along its first dimension (frames), chunked with a Fletcher-32 checksum,
+// for time series.
 class ExtendibleDataset {
  public:
   ExtendibleDataset() = default;

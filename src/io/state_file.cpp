@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "io/atomic_file.hpp"
+#include "io/value_checks.hpp"
 
 namespace edbd::io {
 
@@ -129,6 +130,18 @@ std::vector<T> read_optional_length(const H5File& f, const std::string& path, st
 
 void fail_problem(const H5File& f, const std::string& group, const Problem& p) {
   f.fail("dataset " + group + "/" + p.field, p.what);
+}
+
+// Values no run writes (io/value_checks.hpp): positions far outside the box, orientations that
+// are not rotations.
+void check_plausible(const H5File& f, const std::string& group, const ParticleState& s, double box_edge) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const std::string at = "particle " + std::to_string(i) + ": ";
+    if (std::string p = implausible_position(s.position[i], box_edge); !p.empty())
+      f.fail("dataset " + group + "/position", at + p + " (damaged file?)");
+    if (std::string p = implausible_orientation(s.orientation[i]); !p.empty())
+      f.fail("dataset " + group + "/orientation", at + p + " (damaged file?)");
+  }
 }
 
 }  // namespace
@@ -308,6 +321,7 @@ StateFile read_state_file(const std::filesystem::path& path) {
   if (!(s.box_edge > 0.0) || !std::isfinite(s.box_edge)) f.fail("attribute box_edge: must be positive and finite");
   if (!std::isfinite(s.time)) f.fail("attribute time: not finite");
   s.particles = read_particles(f, "/particles");
+  check_plausible(f, "/particles", s.particles, s.box_edge);
   s.provenance = read_provenance(f, "/provenance");
   if (f.exists("/observables")) {
     for (const std::string& key : f.members("/observables")) {
@@ -319,7 +333,10 @@ StateFile read_state_file(const std::filesystem::path& path) {
         s.observable_arrays[key] = read_array(f, p);
     }
   }
-  if (f.exists("/engine")) s.engine = read_engine_state(f, "/engine");
+  if (f.exists("/engine")) {
+    s.engine = read_engine_state(f, "/engine");
+    check_plausible(f, "/engine/particles", s.engine->particles, s.engine->box_edge);
+  }
   return s;
 }
 

@@ -23,7 +23,8 @@
 //   /engine/counters       attrs collisions, list_rebuilds, stale_events, elastic_tc_collisions,
 //                          translational_redraws, predictions, pair_checks (uint64), virial,
 //                          energy_change (double)
-// Strings are variable-length UTF-8. Observable names must not contain '/'.
+// Strings are variable-length UTF-8. Observable names must not contain '/'. Arrays are chunked with
+// HDF5's Fletcher-32 checksum.
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -60,7 +61,8 @@ void write_state_file(const std::filesystem::path& path, const ParticleState& pa
 void write_state_file(const std::filesystem::path& path, const StateFile& state);
 
 // Reads and validates (HDF5, format, schema version, every dataset's presence, shape, length N,
-// finiteness, radius/mass/inertia > 0); any problem is an IoError naming file and object.
+// checksums, finiteness, radius/mass/inertia > 0, positions not far outside the box, unit
+// quaternions); any problem is an IoError naming file and object.
 StateFile read_state_file(const std::filesystem::path& path);
 
 // Building blocks, also used by other file types.

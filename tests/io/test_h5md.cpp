@@ -33,7 +33,7 @@ struct FrameData {
   H5mdFrame frame;
   FrameData(std::size_t n, int f) {
     for (std::size_t i = 0; i < n; ++i) {
-      position.emplace_back(0.5 + i, 1.0 + 0.25 * f, 2.0 + 1.0 / 3.0);
+      position.emplace_back(0.5 + static_cast<double>(i % 9), 1.0 + 0.25 * f, 2.0 + 1.0 / 3.0);  // in the box
       velocity.emplace_back(0.1 * i, -0.2 * f, 1e-9);
       image.push_back({f, -static_cast<int32_t>(i), 2});
       orientation.push_back(Quat(Eigen::AngleAxisd(0.1 * i + 0.01 * f, Vec3(1, 2, 3).normalized())));
@@ -337,4 +337,23 @@ TEST_CASE("io: sample H5MD trajectory for MDAnalysis", "[io][h5md][mdanalysis]")
   write_frames(pu, n, 3, with_units);
   CHECK(h5md_frame_count(p) == 3);
   CHECK(h5md_frame_count(pu) == 3);
+  // What dynamics.method = brownian-dynamics writes: NaN kinetic energies (no velocities) in every
+  // frame, and the compressibility factor NaN at the first frame (no time span yet).
+  fs::path po = p;
+  po.replace_extension(".overdamped.h5md");
+  {
+    H5mdWriter w(po, make_setup(n));
+    for (int f = 0; f < 3; ++f) {
+      FrameData d(n, f);
+      d.frame.translational_kinetic_energy = std::nan("");
+      d.frame.rotational_kinetic_energy = std::nan("");
+      if (f == 0) d.frame.compressibility_factor = std::nan("");
+      w.write_frame(d.frame);
+    }
+    w.close();
+  }
+  const H5mdReader r(po);
+  CHECK(std::isnan(r.observable("translational_kinetic_energy")[2]));
+  CHECK(std::isnan(r.observable("compressibility_factor")[0]));
+  CHECK(r.observable("compressibility_factor")[1] == 3.1);
 }

@@ -129,3 +129,25 @@ TEST_CASE("edbd-export of a trajectory without frames is an error; the old outpu
   expect_refusal(o, export_program, {"--input", empty.string(), "--output", xyz.string()}, 1,
                  {empty.string() + ": no complete frame"}, {xyz});
 }
+
+TEST_CASE("4 KiB of random bytes in the middle of a trajectory: edbd-analyse and edbd-export fail naming "
+          "file and dataset; old outputs keep their bytes",
+          "[tools][errors][corruption]") {
+  Outputs o;
+  const fs::path damaged = o.dir / "damaged.h5md", res = o.dir / "res.h5", xyz = o.dir / "out.xyz";
+  fs::copy_file(o.traj, damaged);
+  {
+    std::mt19937 rng(11);
+    std::fstream io(damaged, std::ios::binary | std::ios::in | std::ios::out);
+    io.seekp(static_cast<std::streamoff>(fs::file_size(damaged) / 2));
+    for (int k = 0; k < 4096; ++k) io.put(static_cast<char>(rng() & 0xFF));
+    REQUIRE(io.good());
+  }
+  write_text(res, "old results\n");
+  write_text(xyz, "old export\n");
+  const std::vector<std::string> needles{damaged.string() + ": dataset /", "damaged"};
+  expect_refusal(o, analyse_program, cat(small, {"-q", "--input", damaged.string(), "--output", res.string()}), 1,
+                 needles, {res, damaged});
+  expect_refusal(o, export_program, {"-q", "--input", damaged.string(), "--output", xyz.string()}, 1, needles,
+                 {xyz, damaged});
+}
