@@ -78,6 +78,15 @@ bool covers(const std::vector<std::string>& parameters, std::string_view name) {
                      [&](const std::string& p) { return p == name || p == section; });
 }
 
+std::string first_difference(std::string_view stage_a, const Config& a, std::string_view stage_b, const Config& b) {
+  const std::vector<std::string> read_a = stage_parameters(stage_a, a), read_b = stage_parameters(stage_b, b);
+  for (const ParameterInfo& p : parameters()) {
+    if (p.section == "run" || !covers(read_a, p.name) || !covers(read_b, p.name)) continue;
+    if (get_value(a, p.name) != get_value(b, p.name)) return p.name;
+  }
+  return {};
+}
+
 ParameterFilter stage_filter(std::string_view program, const Config& config) {
   if (!is_stage(program)) return [](std::string_view) { return true; };
   return [parameters = stage_parameters(program, config)](std::string_view name) {

@@ -34,6 +34,11 @@ std::vector<std::string> stage_parameters(std::string_view stage, const Config& 
 // Whether the parameter "section.key" is among `parameters` (a section name covers its keys).
 bool covers(const std::vector<std::string>& parameters, std::string_view name);
 
+// The first parameter, in registry order, that `stage_a` reads under `a` and `stage_b` reads under
+// `b` and whose values differ ("" if none): whether two runs' results can be combined or compared.
+// The run section is not compared (seeds differ on purpose; intervals are wall-clock settings).
+std::string first_difference(std::string_view stage_a, const Config& a, std::string_view stage_b, const Config& b);
+
 // The filter of validate() for a stage under `config`; every parameter for a program that is not
 // a stage of the table (export, config).
 ParameterFilter stage_filter(std::string_view program, const Config& config);

@@ -13,6 +13,7 @@
 #include "io/atomic_file.hpp"
 #include "io/h5md.hpp"
 #include "io/tables.hpp"
+#include "cli/stage_parameters.hpp"
 #include "pipeline/stages.hpp"
 #include "theory/free_brownian.hpp"
 
@@ -190,6 +191,52 @@ std::filesystem::path csv_path(const std::filesystem::path& output, const std::s
   return std::filesystem::path(output).replace_extension().string() + "." + table + ".csv";
 }
 
+// One ensemble (issue 11, item 10): every trajectory was made by edbd-produce with the
+// parameters of the analysis config that change results (cli::first_difference of produce and
+// analyse: system, dynamics, produce), and with its own seed. Otherwise one line naming the two
+// files (or the file and the analysis config) and the first differing key.
+void check_one_ensemble(const cli::Invocation& invocation, const std::vector<std::string>& trajectories) {
+  const std::string config_name =
+      invocation.config_file.empty() ? std::string("the analysis config (defaults and --set)")
+                                     : "the analysis config " + invocation.config_file;
+  struct Source {
+    std::string path;
+    cli::Config config;
+  };
+  std::vector<Source> sources;
+  for (const std::string& path : trajectories) {
+    for (const Source& s : sources)
+      if (io::same_file(s.path, path))
+        throw cli::UsageError("--input " + path + " is the same file as --input " + s.path +
+                              ": an ensemble needs independent systems");
+    const io::Provenance prov = io::H5mdReader(path).provenance();
+    if (prov.program != "edbd-produce")
+      throw cli::ConfigError(path + ": written by " + (prov.program.empty() ? "an unknown program" : prov.program) +
+                             ", not edbd-produce: its parameters cannot be checked against the analysis config");
+    sources.push_back({path, cli::parse_config(prov.config_yaml, path + " (provenance)")});
+  }
+  const auto value = [](const cli::Config& c, const std::string& key) { return cli::get_value(c, key); };
+  for (std::size_t i = 1; i < sources.size(); ++i) {
+    const Source &a = sources.front(), &b = sources[i];
+    const std::string key = cli::first_difference("produce", a.config, "produce", b.config);
+    if (!key.empty())
+      throw cli::ConfigError(a.path + " and " + b.path + " differ in " + key + " (" + value(a.config, key) + " and " +
+                             value(b.config, key) + "): not one ensemble");
+  }
+  for (std::size_t i = 0; i < sources.size(); ++i)
+    for (std::size_t j = i + 1; j < sources.size(); ++j)
+      if (sources[i].config.run.seed == sources[j].config.run.seed)
+        throw cli::ConfigError(sources[i].path + " and " + sources[j].path + " have the same seed (run.seed = " +
+                               std::to_string(sources[i].config.run.seed) +
+                               "): the same system twice, not independent ones");
+  for (const Source& s : sources) {
+    const std::string key = cli::first_difference("produce", s.config, "analyse", invocation.config);
+    if (!key.empty())
+      throw cli::ConfigError(s.path + " and " + config_name + " differ in " + key + " (" + value(s.config, key) +
+                             " and " + value(invocation.config, key) + "): analyse it with the config it was made with");
+  }
+}
+
 }  // namespace
 
 int analyse(const cli::Invocation& invocation, const std::vector<std::string>& trajectories) {
@@ -198,6 +245,7 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
   for (const std::string& t : table_names) outputs.push_back({"analysis table", csv_path(invocation.output, t)});
   for (const std::string& path : trajectories) inputs.push_back({"--input", path});
   const io::OutputLock lock = claim_outputs(invocation, outputs, inputs);
+  check_one_ensemble(invocation, trajectories);
   const cli::Config& config = invocation.config;
   std::vector<SystemResult> systems;
   for (const std::string& path : trajectories) {

@@ -95,7 +95,10 @@ int produce(const cli::Invocation& invocation, double stop_after = std::numeric_
 
 // Stage 4: analysis of one or several trajectories of the same state point (ensemble mode):
 // energies, MSD, <P1>, <P2>, F_s, alpha_2, g(r), S(k), pressure, Q6 and the fitted D_t, D_r;
-// an HDF5 results file plus one CSV per table. Returns the exit status.
+// an HDF5 results file plus one CSV per table. Returns the exit status. The trajectories must be one
+// ensemble of the analysis config: made by edbd-produce with its values of every parameter both
+// stages read (system, dynamics, produce), each with its own seed and none given twice; otherwise
+// a ConfigError (UsageError for a file given twice) naming the two files and the first differing key.
 int analyse(const cli::Invocation& invocation, const std::vector<std::string>& trajectories);
 
 // Time origins of the production run (the same arithmetic as its frame schedule).

@@ -86,3 +86,56 @@ TEST_CASE("edbd-analyse rejects a corrupt trajectory with one clear error and no
   check_one_error_line(r, "edbd-analyse");
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("edbd-analyse refuses trajectories that are not one ensemble of the analysis config",
+          "[tools][analyse][errors][ensemble]") {
+  TempDir work("analyse-ensemble");
+  const fs::path dir = work.path();
+  const std::vector<std::string> base{"system.n_particles=108", "system.packing_fraction=0.3", "produce.duration=5",
+                                      "produce.observable_interval=0.5", "dynamics.dt_t=0.01"};
+  // A trajectory of the base config changed by `changes`, with `seed`.
+  const auto trajectory = [&](const std::string& name, const std::string& seed, std::vector<std::string> changes) {
+    std::vector<std::string> settings = base;
+    settings.insert(settings.end(), changes.begin(), changes.end());
+    const auto args = cat(sets(settings), {"-q", "--seed", seed});
+    const fs::path init = dir / (name + ".h5"), traj = dir / (name + ".h5md");
+    REQUIRE(run(init_program, cat(args, {"--output", init.string()}), dir).status == 0);
+    REQUIRE(run(produce_program, cat(args, {"--input", init.string(), "--output", traj.string()}), dir).status == 0);
+    return traj.string();
+  };
+  const std::string a = trajectory("a", "1", {}), b = trajectory("b", "2", {});
+  const std::string dt = trajectory("dt", "3", {"dynamics.dt_t=0.02"});
+  const std::string newtonian = trajectory("newtonian", "4", {"dynamics.mode=newtonian"});
+  const std::string dense = trajectory("dense", "5", {"system.packing_fraction=0.35"});
+  const fs::path twin = dir / "twin.h5md";
+  fs::copy_file(a, twin);
+  const fs::path config = dir / "analysis.yaml";
+  write_text(config, "system:\n  n_particles: 108\n  packing_fraction: 0.3\nproduce:\n  duration: 5\n"
+                     "  observable_interval: 0.5\ndynamics:\n  dt_t: 0.01\n");
+  const fs::path out = dir / "res.h5";
+  const auto analyse = [&](const std::vector<std::string>& inputs) {
+    std::vector<std::string> args{"-q", "--config", config.string(), "--output", out.string(), "--input"};
+    args.insert(args.end(), inputs.begin(), inputs.end());
+    return run(analyse_program, args, dir);
+  };
+  const auto refused = [&](const std::vector<std::string>& inputs, const std::vector<std::string>& needles) {
+    const auto before = listing(dir);
+    const Result r = analyse(inputs);
+    INFO(describe(r));
+    check_one_error_line(r, "edbd-analyse");
+    CHECK(r.status == 2);
+    for (const auto& n : needles) CHECK(r.err.find(n) != std::string::npos);
+    CHECK(listing(dir) == before);
+  };
+  refused({a, a}, {a + " is the same file as --input " + a});
+  refused({a, twin.string()}, {a + " and " + twin.string() + " have the same seed (run.seed = 1)"});
+  refused({a, dt}, {a + " and " + dt + " differ in dynamics.dt_t (0.01 and 0.02)"});
+  refused({a, newtonian}, {a + " and " + newtonian + " differ in dynamics.mode (brownian and newtonian)"});
+  refused({dense}, {dense + " and the analysis config " + config.string() +
+                    " differ in system.packing_fraction (0.35 and 0.3)"});
+  // One ensemble of the config: analysed.
+  const Result ok = analyse({a, b});
+  INFO(describe(ok));
+  CHECK(ok.status == 0);
+  CHECK(fs::exists(out));
+}
