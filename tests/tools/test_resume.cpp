@@ -259,3 +259,62 @@ TEST_CASE("edbd-produce --restart continues its own checkpoint and replaces one 
   check_same_trajectory(ref_out, out);
   CHECK_FALSE(fs::exists(checkpoint_of(out)));
 }
+
+TEST_CASE("edbd-produce --restart with a good checkpoint but a damaged partial trajectory always makes progress",
+          "[tools][resume][produce][restart]") {
+  TempDir work("restart-damaged");
+  const fs::path b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "t.h5md";
+  const fs::path partial = out.string() + ".partial";
+  equilibrated_and_reference(work.path(), b, ref_out);
+  const auto args = [&](std::initializer_list<std::string> extra) {
+    std::vector<std::string> v = stage_args(b, out);
+    v.erase(std::find(v.begin(), v.end(), "-q"));  // the log line says which way it continued
+    v.insert(v.end(), extra);
+    return v;
+  };
+  SECTION("frames after the checkpoint's are damaged: the checkpoint is continued") {
+    REQUIRE(run(produce_program, args({"-q", "--stop-after", "60"}), work.path()).status == 0);
+    const auto frames =
+        static_cast<std::size_t>(edbd::io::read_state_file(checkpoint_of(out)).observables.at("frames_written"));
+    {  // one more frame, written after the checkpoint, then damaged (a kill or a full disk mid-write)
+      edbd::io::H5mdWriter w = edbd::io::H5mdWriter::reopen(partial, frames);
+      const edbd::io::H5mdReader r(ref_out);
+      const auto position = r.positions(frames), velocity = r.velocities(frames);
+      const auto image = r.images(frames);
+      const auto orientation = r.orientations(frames);
+      edbd::io::H5mdFrame f;
+      f.time = r.times()[frames], f.box_edge = r.box_edge(frames);
+      f.position = position, f.image = image, f.velocity = velocity, f.orientation = orientation;
+      f.extra_observables = {{"collision_virial", 0.0}, {"collisions", 0.0}};
+      w.write_frame(f);
+      w.close();
+      std::fstream io(partial, std::ios::binary | std::ios::in | std::ios::out);
+      io.seekp(static_cast<std::streamoff>(fs::file_size(partial) - 20000));
+      for (int k = 0; k < 4096; ++k) io.put(static_cast<char>(k * 31));
+    }
+    const Result r = run(produce_program, args({"--restart"}), work.path());
+    INFO(describe(r));
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("--restart: continuing " + checkpoint_of(out).string()) != std::string::npos);
+    check_same_trajectory(ref_out, out);
+  }
+  SECTION("the partial trajectory is truncated: --resume is one error, --restart starts over from the input") {
+    REQUIRE(run(produce_program, args({"-q", "--stop-after", "60"}), work.path()).status == 0);
+    fs::resize_file(partial, fs::file_size(partial) / 2);
+    const Result resume = run(produce_program, args({"-q", "--resume"}), work.path());
+    check_one_error_line(resume, "edbd-produce");
+    CHECK(resume.status == 1);
+    CHECK(resume.err.find(partial.string()) != std::string::npos);
+    for (int retry = 0; retry < 2; ++retry) {  // the same retry twice: no loop of failures
+      const Result r = run(produce_program, args({"--restart"}), work.path());
+      INFO(describe(r));
+      REQUIRE(r.status == 0);
+      CHECK(r.out.find("cannot be recovered") != std::string::npos);
+      CHECK(r.out.find("starting over from the input") != std::string::npos);
+      check_same_trajectory(ref_out, out);
+      fs::remove(out);
+      REQUIRE(run(produce_program, args({"-q", "--stop-after", "60"}), work.path()).status == 0);
+      fs::resize_file(partial, fs::file_size(partial) / 2);
+    }
+  }
+}
