@@ -64,7 +64,7 @@ endif()
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
 if(tools_tests AND TARGET edbd-init AND TARGET edbd-equilibrate AND TARGET edbd-produce)
   add_executable(test_tools ${tools_tests})
-  target_link_libraries(test_tools PRIVATE edbd_io edbd_cli edbd_catch_main)
+  target_link_libraries(test_tools PRIVATE edbd_pipeline edbd_io edbd_cli edbd_catch_main)
   target_compile_definitions(test_tools PRIVATE
     EDBD_INIT_PROGRAM="$<TARGET_FILE:edbd-init>"
     EDBD_EQUILIBRATE_PROGRAM="$<TARGET_FILE:edbd-equilibrate>"

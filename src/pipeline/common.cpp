@@ -1,6 +1,11 @@
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "base/number_text.hpp"
 #include "cli/interrupt.hpp"
@@ -24,6 +29,76 @@ io::Provenance provenance(const cli::Invocation& invocation) {
   p.command_line = invocation.command_line;
   p.seed = invocation.config.run.seed;
   return p;
+}
+
+namespace {
+
+// Peak resident memory per particle of the stage programs, measured: max RSS (GNU time) of
+// edbd-init, edbd-equilibrate and edbd-produce at N = 32000 and N = 256000 (phi = 0.3, the
+// event-driven engine, 2026-12), the slope between them rounded up, plus the programs' own base.
+struct MemoryUse {
+  std::string_view program;
+  double bytes_per_particle;
+};
+constexpr MemoryUse memory_use[] = {{"edbd-init", 200}, {"edbd-equilibrate", 850}, {"edbd-produce", 700}};
+constexpr double base_bytes = 64.0 * (1 << 20);
+
+std::string gib(double bytes) {
+  char buf[64];
+  if (bytes >= double(1ull << 40)) std::snprintf(buf, sizeof buf, "%.1f TiB", bytes / double(1ull << 40));
+  else std::snprintf(buf, sizeof buf, "%.1f GiB", bytes / double(1ull << 30));
+  return buf;
+}
+
+// The first number of a file such as /sys/fs/cgroup/memory.max ("max" or missing: 0).
+double number_in(const char* path) {
+  std::ifstream in(path);
+  double x = 0.0;
+  return in >> x ? x : 0.0;
+}
+
+// "MemAvailable:  123 kB" of /proc/meminfo, in bytes (0 if unknown).
+double available_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0.0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb * 1024.0;
+  return 0.0;
+}
+
+}  // namespace
+
+double machine_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  double bytes = pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
+  for (const char* limit : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    const double l = number_in(limit);  // a container's limit, if below the machine's memory
+    if (l > 0.0 && (bytes == 0.0 || l < bytes)) bytes = l;
+  }
+  return bytes;
+}
+
+double memory_needed_bytes(const std::string& program, uint64_t n_particles) {
+  for (const MemoryUse& m : memory_use)
+    if (m.program == program) return base_bytes + m.bytes_per_particle * static_cast<double>(n_particles);
+  return 0.0;
+}
+
+void check_memory(const cli::Invocation& invocation) {
+  const uint64_t n = invocation.config.system.n_particles;
+  const double need = memory_needed_bytes(invocation.program, n), have = machine_memory_bytes();
+  if (need == 0.0 || have == 0.0 || need <= have) return;
+  double per_particle = 0.0;
+  for (const MemoryUse& m : memory_use)
+    if (m.program == invocation.program) per_particle = m.bytes_per_particle;
+  const double available = available_bytes();
+  throw std::runtime_error("system.n_particles = " + std::to_string(n) + " needs about " + gib(need) +
+                           " of memory (" + std::to_string(static_cast<int>(per_particle)) +
+                           " bytes per particle, as measured for " + invocation.program + "), this machine has " +
+                           gib(have) + (available > 0.0 ? " (" + gib(available) + " available)" : std::string()) +
+                           ": use fewer particles or a machine with more memory");
 }
 
 io::OutputLock claim_outputs(const cli::Invocation& invocation, const std::vector<io::NamedFile>& outputs,

@@ -127,6 +127,7 @@ int run_equilibration(const cli::Invocation& invocation, Engine& sim, const io::
 
 int equilibrate(const cli::Invocation& invocation) {
   const cli::Config& config = invocation.config;
+  check_memory(invocation);  // before anything is allocated
   const io::OutputLock lock = claim_outputs(
       invocation, {{"--output", invocation.output}, {"checkpoint", checkpoint_path(invocation.output)}},
       {{"--input", invocation.input}});

@@ -50,6 +50,7 @@ io::StateFile initial_state(const cli::Invocation& invocation) {
 }
 
 int init(const cli::Invocation& invocation) {
+  check_memory(invocation);  // before anything is allocated
   const io::OutputLock lock = claim_outputs(invocation, {{"--output", invocation.output}}, {});
   io::write_state_file(invocation.output, initial_state(invocation));
   invocation.log() << invocation.program << ": wrote " << invocation.output << "\n";

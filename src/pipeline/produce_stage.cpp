@@ -214,6 +214,7 @@ int produce(const cli::Invocation& invocation, double stop_after, bool restart) 
   const std::filesystem::path output = invocation.output;
   const std::filesystem::path partial = output.string() + ".partial";
   if (!(stop_after > 0.0)) throw cli::UsageError("--stop-after must be > 0");
+  check_memory(invocation);  // before anything is allocated
   const io::OutputLock lock =
       claim_outputs(invocation,
                     {{"--output", output}, {"partial trajectory", partial}, {"checkpoint", checkpoint_path(output)}},

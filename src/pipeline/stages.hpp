@@ -28,6 +28,15 @@ io::Provenance provenance(const cli::Invocation& invocation);
 io::OutputLock claim_outputs(const cli::Invocation& invocation, const std::vector<io::NamedFile>& outputs,
                              std::vector<io::NamedFile> inputs);
 
+// Memory (issue 11, item 9), before anything is allocated: the memory the invoked program needs for
+// system.n_particles (memory_needed_bytes: measured bytes per particle of edbd-init,
+// edbd-equilibrate and edbd-produce plus a base; 0 for other programs) against the machine's
+// (machine_memory_bytes: physical memory, or a lower cgroup limit). More than the machine has is a
+// run-time error naming both amounts.
+double memory_needed_bytes(const std::string& program, uint64_t n_particles);
+double machine_memory_bytes();
+void check_memory(const cli::Invocation& invocation);
+
 // Stage 1: the initial configuration of the config (FCC, random insertion or compression),
 // Maxwell-Boltzmann velocities and random orientations, all from the init stage seed.
 io::StateFile initial_state(const cli::Invocation& invocation);

@@ -1,8 +1,11 @@
 // Bad input (issue 4, deliverable 6): each case gives one error line "edbd-<program>: error: ...",
 // a non-zero exit, no output and no temporary in the directory, and leaves an existing output
 // file byte for byte as it was.
+#include <sys/resource.h>
+
 #include <tuple>
 
+#include "pipeline/stages.hpp"
 #include "tool_runner.hpp"
 
 using namespace tools_test;
@@ -309,4 +312,40 @@ TEST_CASE("bad input: input state at another packing fraction than the config", 
                  cat(with({"system.packing_fraction=0.31", "produce.duration=1", "produce.observable_interval=0.5"}),
                      input(fx.good)),
                  "t.h5md", 0, "packing_fraction");
+}
+
+TEST_CASE("bad input: more particles than the machine's memory holds says how much is needed and available",
+          "[tools][errors][memory]") {
+  Fixture fx;
+  for (const std::string n : {"4000000000", "4294967295"}) {
+    INFO("N = " << n);
+    for (const auto& [program, extra] :
+         std::vector<std::pair<std::string, std::vector<std::string>>>{{init_program, {}},
+                                                                       {equilibrate_program, input(fx.good)},
+                                                                       {produce_program, input(fx.good)}}) {
+      const auto args = with({"system.n_particles=" + n, "init.method=random"}, extra);
+      expect_failure(fx, program, args, "out.h5", 1, "system.n_particles = " + n + " needs about ");
+      const Result r = run(program, cat(args, {"--output", (fx.dir / "o").string()}), fx.work.path());
+      CHECK(r.err.find("bytes per particle, as measured for " + name_of(program)) != std::string::npos);
+      CHECK(r.err.find("this machine has ") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("the memory estimate of edbd-produce is not below what it uses", "[tools][memory]") {
+  TempDir work("memory");
+  const fs::path in = work / "in.h5", out = work / "t.h5md";
+  const auto config = sets({"system.n_particles=32000", "system.packing_fraction=0.3", "init.method=random",
+                            "produce.duration=0.2", "produce.observable_interval=0.1"});
+  REQUIRE(run(init_program, cat(config, {"-q", "--output", in.string()}), work.path()).status == 0);
+  // The largest resident set of the children so far is the produce run's (init needs less).
+  REQUIRE(run(produce_program, cat(config, {"-q", "--input", in.string(), "--output", out.string()}), work.path())
+              .status == 0);
+  struct rusage usage {};
+  REQUIRE(::getrusage(RUSAGE_CHILDREN, &usage) == 0);
+  const double used = static_cast<double>(usage.ru_maxrss) * 1024.0;
+  const double estimate = edbd::pipeline::memory_needed_bytes("edbd-produce", 32000);
+  INFO("max RSS " << used / 1048576.0 << " MiB, estimate " << estimate / 1048576.0 << " MiB");
+  CHECK(estimate >= used);
+  CHECK(estimate < 4.0 * used);  // and not a wild overestimate
 }
