@@ -38,6 +38,17 @@
 //     propagated through the mean). The spread already contains the fit noise, so the two are not
 //     added; the max guards against a spread that is accidentally small for few systems. M = 1:
 //     the system's own fit error.
+//
+// (f) Scalars without meaning (edbd-analyse, pipeline/analyse_stage.cpp): a scalar whose
+//     preconditions fail is written as NaN (value and error) with the reason beside it (attribute
+//     "reason" of /scalars/<name>, printed once in the log), never as a number:
+//     - a fit that fails (no usable range, fewer than 2 origin groups, ...): its Estimate::rule;
+//     - D_t_long, D_r of one system with produce.n_origins < 2: no error across time origins;
+//     - D_r without anything that randomises spins (no rotational bath: Newtonian, or Brownian
+//       with dt_r infinite, and a rule that never changes spins, e.g. smooth): free rotation;
+//     - q6 with fewer than 1 bond per particle within the Q6 cutoff (a dilute gas: Q6 of a few
+//       bonds is noise, e.g. the FCC-like 0.57 at phi = 0.001);
+//     - contact_value with too few pairs near contact, or an error above half its value.
 #include <cstddef>
 #include <functional>
 #include <limits>

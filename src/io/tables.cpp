@@ -40,6 +40,7 @@ void write_results_to(const std::filesystem::path& tmp, const std::string& name,
     file.create_group("/scalars/" + scalar);
     file.write_attribute<double>("/scalars/" + scalar, "value", s.value);
     file.write_attribute<double>("/scalars/" + scalar, "error", s.error);
+    if (!s.reason.empty()) file.write_string_attribute("/scalars/" + scalar, "reason", s.reason);
   }
   write_provenance(file, "/provenance", provenance);
   file.close();

@@ -13,10 +13,13 @@ namespace edbd::io {
 // CSV with a header line of column names; numbers in shortest round-trip form. Atomic.
 void write_csv(const std::filesystem::path& path, const Table& table);
 
-// One group per table (a dataset per column) plus /scalars (value and error attributes) and
+// One group per table (a dataset per column) plus /scalars (value, error and, for NaN, reason) and
 // /provenance. Atomic.
+// A scalar whose preconditions fail is NaN with the reason, written as the string attribute
+// "reason" beside value and error.
 struct ScalarResult {
   double value = 0.0, error = 0.0;
+  std::string reason;  // why value is NaN ("" for a number)
 };
 void write_results_file(const std::filesystem::path& path, const std::vector<Table>& tables,
                         const std::map<std::string, ScalarResult>& scalars, const Provenance& provenance);

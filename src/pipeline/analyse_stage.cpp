@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "analysis/bond_order.hpp"
 #include "analysis/correlations.hpp"
@@ -21,6 +22,13 @@ namespace edbd::pipeline {
 
 namespace {
 
+
+// Three significant digits, for reasons.
+std::string short_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
 
 analysis::Estimate measured(double value, double error, double t_min, double t_max, int points,
                             std::string rule) {
@@ -150,14 +158,17 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
   analysis::FftOptions fft;
   fft.grid = grid;
   analysis::FftStructureFactor sk(k_max, 2.0 * pi / box.edge, fft);
-  double q6 = 0.0;
+  double q6 = 0.0, bonds_per_particle = 0.0;
   const auto picked = structure_frames(frames, config.analyse.structure_frames);
   for (std::size_t f : picked) {
     const auto r = reader.positions(f);
     rdf.add_frame(r, box);
     sk.add_frame(r, box);
-    q6 += analysis::bond_order_q6(r, box, config.equilibrate.q6_cutoff_sigma * sigma).global_q6 /
-          static_cast<double>(picked.size());
+    const analysis::BondOrder b = analysis::bond_order_q6(r, box, config.equilibrate.q6_cutoff_sigma * sigma);
+    q6 += b.global_q6 / static_cast<double>(picked.size());
+    // random_q6 = sqrt(2 / bonds): 2 bonds / N per particle (each bond has two ends)
+    const double bonds = b.random_q6 > 0.0 ? 2.0 / (b.random_q6 * b.random_q6) : 0.0;
+    bonds_per_particle += 2.0 * bonds / static_cast<double>(n) / static_cast<double>(picked.size());
   }
   Table g{"rdf", {}, {}};
   g.add_column("r", rdf.r());
@@ -181,7 +192,37 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
   }
   out.estimates["q6"] = measured(q6, 0.0, times[picked.front()], times[picked.back()],
                                  static_cast<int>(picked.size()), "frame average of the global Q6");
+  if (bonds_per_particle < 1.0)
+    out.estimates["q6"] = measured(std::nan(""), std::nan(""), times[picked.front()], times[picked.back()], 0,
+                                   "no bond order: " + short_number(bonds_per_particle) +
+                                       " bonds per particle within the Q6 cutoff (needs >= 1)");
+  analysis::Estimate& contact_estimate = out.estimates["contact_value"];
+  if (std::isfinite(contact_estimate.value) && !(contact_estimate.error < 0.5 * std::abs(contact_estimate.value)))
+    contact_estimate = measured(std::nan(""), std::nan(""), sigma, 1.1 * sigma, 0,
+                                "not resolved: " + short_number(contact_estimate.value) + " +- " +
+                                    short_number(contact_estimate.error) + " (error above half the value)");
   return out;
+}
+
+// Scalars without meaning (issue 11, item 11; the rules are listed in analysis/fits.hpp, (f)):
+// D_r when nothing randomises the spins (no rotational bath: Newtonian, or dt_r infinite, and a
+// collision rule that never changes spins: free rotation, not diffusion), D_t_long and D_r from a
+// single system with fewer than 2 time origins (no error across origins). NaN with the reason.
+void apply_meaning_rules(std::map<std::string, io::ScalarResult>& scalars, const cli::Config& config,
+                         const std::vector<SystemResult>& systems) {
+  const auto none = [&](const std::string& name, const std::string& reason) {
+    auto& s = scalars.at(name);
+    s = {std::nan(""), std::nan(""), reason};
+  };
+  if (systems.size() == 1 && config.produce.n_origins < 2)
+    for (const char* name : {"D_t_long", "D_r"})
+      if (scalars.count(name))
+        none(name, "one system with produce.n_origins = " + std::to_string(config.produce.n_origins) +
+                       ": no error across time origins (needs >= 2 origins or >= 2 systems)");
+  const bool rotational_bath = config.dynamics.mode == cli::DynamicsMode::brownian && std::isfinite(config.dynamics.dt_r);
+  if (!rotational_bath && !changes_spins(cli::collision_rule(config)))
+    none("D_r", "no rotational diffusion: no rotational bath and the " + config.dynamics.rule +
+                    " rule never changes spins (free rotation)");
 }
 
 // The tables of the analysis, each also written as "<output stem>.<name>.csv".
@@ -259,13 +300,16 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
     tables.push_back(analysis::ensemble_table(per_system));
   }
   std::map<std::string, io::ScalarResult> scalars;
-  for (const auto& [name, e] : dynamics_estimates(systems, config)) scalars[name] = {e.value, e.error};
+  for (const auto& [name, e] : dynamics_estimates(systems, config))
+    scalars[name] = {e.value, e.error, std::isfinite(e.value) ? std::string() : "fit failed: " + e.rule};
   for (const auto& [name, _] : systems.front().estimates) {
     std::vector<analysis::Estimate> values;
     for (const auto& s : systems) values.push_back(s.estimates.at(name));
     const auto combined = analysis::combine_systems(values);
-    scalars[name] = {combined.mean, combined.error};
+    scalars[name] = {combined.mean, combined.error,
+                     combined.systems > 0 ? std::string() : values.front().rule};  // its reason
   }
+  apply_meaning_rules(scalars, config, systems);
   if (config.dynamics.mode == cli::DynamicsMode::brownian) {
     // The free EDBD particle (physics.md sec. 4), exact (error 0): D0 = kT dt_t / (2 m), the time
     // scale tau_t = a^2 / D0 and, with a rotational bath, Dr0 = kT dt_r / (2 I), tau_r = 1 / Dr0;
@@ -273,13 +317,15 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
     const double d0 = theory::edbd_translational_diffusion(config.system.kT, config.system.mass, config.dynamics.dt_t);
     scalars["D0"] = {d0, 0.0};
     scalars["tau_t"] = {theory::translational_time_scale(config.system.radius, d0), 0.0};
-    scalars["D_t_long_over_D0"] = {scalars["D_t_long"].value / d0, scalars["D_t_long"].error / d0};
-    scalars["D_t_short_over_D0"] = {scalars["D_t_short"].value / d0, scalars["D_t_short"].error / d0};
+    scalars["D_t_long_over_D0"] = {scalars["D_t_long"].value / d0, scalars["D_t_long"].error / d0,
+                                   scalars["D_t_long"].reason};
+    scalars["D_t_short_over_D0"] = {scalars["D_t_short"].value / d0, scalars["D_t_short"].error / d0,
+                                    scalars["D_t_short"].reason};
     if (std::isfinite(config.dynamics.dt_r)) {
       const double dr0 = theory::edbd_rotational_diffusion(config.system.kT, cli::moment_of_inertia(config), config.dynamics.dt_r);
       scalars["Dr0"] = {dr0, 0.0};
       scalars["tau_r"] = {theory::rotational_time_scale(dr0), 0.0};
-      scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0};
+      scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0, scalars["D_r"].reason};
     }
   }
   std::vector<std::filesystem::path> csvs;
@@ -290,7 +336,9 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
   }
   // All or none (a full disk): never a results file without its tables, or old tables beside it.
   io::write_results_and_csvs(invocation.output, tables, scalars, provenance(invocation), csvs);
-  for (const auto& [name, s] : scalars) invocation.log() << "  " << name << " = " << s.value << " +- " << s.error << "\n";
+  for (const auto& [name, s] : scalars)
+    invocation.log() << "  " << name << " = " << s.value << " +- " << s.error
+                     << (s.reason.empty() ? std::string() : " (" + s.reason + ")") << "\n";
   invocation.log() << invocation.program << ": wrote " << invocation.output << " and "
                    << csv_path(invocation.output, "*").string() << " (" << systems.size() << " system(s))\n";
   return 0;

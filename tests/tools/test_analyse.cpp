@@ -139,3 +139,42 @@ TEST_CASE("edbd-analyse refuses trajectories that are not one ensemble of the an
   CHECK(ok.status == 0);
   CHECK(fs::exists(out));
 }
+
+TEST_CASE("edbd-analyse writes scalars without meaning as NaN with the reason, printed once",
+          "[tools][analyse][meaning]") {
+  TempDir work("analyse-meaning");
+  const fs::path dir = work.path(), init = dir / "a.h5", traj = dir / "t.h5md", out = dir / "res.h5";
+  // Newtonian smooth spheres (spins never change), a dilute gas (phi = 0.001: hardly a bond or a
+  // pair near contact), one time origin.
+  const auto config = sets({"system.n_particles=108", "system.packing_fraction=0.001", "init.method=random",
+                            "dynamics.mode=newtonian", "dynamics.rule=smooth", "produce.duration=5",
+                            "produce.observable_interval=0.5", "produce.n_origins=1"});
+  REQUIRE(run(init_program, cat(config, {"-q", "--output", init.string()}), dir).status == 0);
+  REQUIRE(run(produce_program, cat(config, {"-q", "--input", init.string(), "--output", traj.string()}), dir).status == 0);
+  const Result r = run(analyse_program, cat(config, {"--input", traj.string(), "--output", out.string()}), dir);
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  const auto file = edbd::io::H5File::open(out);
+  const std::vector<std::pair<std::string, std::string>> expected{
+      {"D_r", "no rotational diffusion: no rotational bath and the smooth rule never changes spins"},
+      {"D_t_long", "one system with produce.n_origins = 1"},
+      {"q6", "no bond order: "},
+      {"contact_value", ""}};  // too few pairs, or not resolved
+  for (const auto& [name, reason] : expected) {
+    INFO(name);
+    const std::string g = "/scalars/" + name;
+    CHECK(std::isnan(file.read_attribute<double>(g, "value")));
+    CHECK(std::isnan(file.read_attribute<double>(g, "error")));
+    REQUIRE(file.has_attribute(g, "reason"));
+    const std::string stored = file.read_string_attribute(g, "reason");
+    CHECK(stored.find(reason) != std::string::npos);
+    // printed once, with the reason
+    const std::string line = "  " + name + " = nan +- nan (" + stored + ")\n";
+    const auto at = r.out.find(line);
+    CHECK(at != std::string::npos);
+    CHECK(r.out.find(line, at + 1) == std::string::npos);
+  }
+  // A scalar with meaning has no reason.
+  CHECK(std::isfinite(file.read_attribute<double>("/scalars/compressibility_factor", "value")));
+  CHECK_FALSE(file.has_attribute("/scalars/compressibility_factor", "reason"));
+}
