@@ -29,7 +29,7 @@ std::string read_text(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("io: a second lock on one output fails naming the holder; release removes the lock file",
+TEST_CASE("io: a second lock on one output fails naming the holder, release removes the lock file",
           "[io][lock]") {
   TempDir dir;
   const fs::path out = dir / "t.h5md";

@@ -136,7 +136,7 @@ TEST_CASE("a full disk: edbd-produce leaves nothing but a checkpoint that --resu
   }
 }
 
-TEST_CASE("a full disk: edbd-analyse writes its results and tables all or none; old ones keep their bytes",
+TEST_CASE("a full disk: edbd-analyse writes its results and tables all or none, old ones keep their bytes",
           "[tools][diskfull][analyse]") {
   TempDir work("diskfull-analyse");
   SmallDisk disk(work / "disk");

@@ -115,7 +115,7 @@ TEST_CASE("an output that is an input (path, link or derived name) is refused be
                  {same, "--config " + config.string()}, {config});
 }
 
-TEST_CASE("edbd-export of a trajectory without frames is an error; the old output keeps its bytes",
+TEST_CASE("edbd-export of a trajectory without frames is an error, the old output keeps its bytes",
           "[tools][errors][export]") {
   Outputs o;
   const fs::path empty = o.dir / "empty.h5md", xyz = o.dir / "out.xyz";
@@ -131,7 +131,7 @@ TEST_CASE("edbd-export of a trajectory without frames is an error; the old outpu
 }
 
 TEST_CASE("4 KiB of random bytes in the middle of a trajectory: edbd-analyse and edbd-export fail naming "
-          "file and dataset; old outputs keep their bytes",
+          "file and dataset, old outputs keep their bytes",
           "[tools][errors][corruption]") {
   Outputs o;
   const fs::path damaged = o.dir / "damaged.h5md", res = o.dir / "res.h5", xyz = o.dir / "out.xyz";

@@ -45,7 +45,7 @@ double interrupt(const std::string& program, const std::vector<std::string>& arg
 
 }  // namespace
 
-TEST_CASE("SIGTERM and SIGINT stop edbd-produce with a checkpoint; --restart and --resume continue bitwise",
+TEST_CASE("SIGTERM and SIGINT stop edbd-produce with a checkpoint, --restart and --resume continue bitwise",
           "[tools][signals][produce]") {
   TempDir work("signals-produce");
   const fs::path b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "t.h5md";
@@ -68,7 +68,7 @@ TEST_CASE("SIGTERM and SIGINT stop edbd-produce with a checkpoint; --restart and
   CHECK_FALSE(fs::exists(partial));
 }
 
-TEST_CASE("SIGTERM stops edbd-equilibrate with a checkpoint; --resume gives the uninterrupted state bitwise",
+TEST_CASE("SIGTERM stops edbd-equilibrate with a checkpoint, --resume gives the uninterrupted state bitwise",
           "[tools][signals][equilibrate]") {
   TempDir work("signals-equilibrate");
   const fs::path a = work / "a.h5", ref_out = work / "ref.h5", out = work / "b.h5";
