@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/version.hpp"
+#include "io/value_checks.hpp"
 
 namespace edbd::io {
 
@@ -73,9 +74,10 @@ std::size_t trajectory_size(const H5File& f) {
   return static_cast<std::size_t>(dims[1]);
 }
 
-// Reads frame `frame` of a [F][inner...] dataset.
+// Reads frames [first, first + count) of a [F][inner...] dataset.
 template <class T>
-std::vector<T> read_frame(const H5File& f, const std::string& path, std::size_t frame, const Dims& inner) {
+std::vector<T> read_rows(const H5File& f, const std::string& path, std::size_t first, std::size_t count,
+                         const Dims& inner) {
   DatasetId d = f.open_dataset(path);
   DataspaceId fspace(H5Dget_space(d.get()));
   const int rank = fspace ? H5Sget_simple_extent_ndims(fspace.get()) : -1;
@@ -84,18 +86,44 @@ std::vector<T> read_frame(const H5File& f, const std::string& path, std::size_t 
   Dims want{dims.empty() ? 0 : dims[0]};
   want.insert(want.end(), inner.begin(), inner.end());
   if (dims != want) f.fail("dataset " + path, "shape " + shape_string(dims) + ", expected [F]" + shape_string(inner));
-  if (frame >= dims[0]) f.fail("dataset " + path, "no frame " + std::to_string(frame));
-  Dims start(dims.size(), 0), count = dims;
-  start[0] = frame;
-  count[0] = 1;
-  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
-  DataspaceId mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
-  hsize_t n = 1;
+  if (first + count > dims[0]) f.fail("dataset " + path, "no frame " + std::to_string(first + count - 1));
+  hsize_t n = count;
   for (hsize_t c : inner) n *= c;
   std::vector<T> out(static_cast<std::size_t>(n));
-  if (n > 0 && H5Dread(d.get(), native_type<T>(), mspace.get(), fspace.get(), H5P_DEFAULT, out.data()) < 0)
-    f.fail("dataset " + path, "unreadable (truncated or corrupt file?)");
+  if (n == 0) return out;
+  Dims start(dims.size(), 0), shape = dims;
+  start[0] = first;
+  shape[0] = count;
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, shape.data(), nullptr);
+  DataspaceId mspace(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
+  if (H5Dread(d.get(), native_type<T>(), mspace.get(), fspace.get(), H5P_DEFAULT, out.data()) < 0)
+    f.fail("dataset " + path, hdf5_read_failure());
   return out;
+}
+
+// The first `count` frames.
+template <class T>
+std::vector<T> read_rows(const H5File& f, const std::string& path, std::size_t count, const Dims& inner) {
+  return read_rows<T>(f, path, 0, count, inner);
+}
+
+// Reads frame `frame` of a [F][inner...] dataset.
+template <class T>
+std::vector<T> read_frame(const H5File& f, const std::string& path, std::size_t frame, const Dims& inner) {
+  return read_rows<T>(f, path, frame, 1, inner);
+}
+
+// Reads frame `frame` of an element's value, step and time (a readability check; see
+// check_h5md_frames).
+void check_element_frame(const H5File& f, const Element& e, hid_t value_type, const Dims& inner, std::size_t frame) {
+  if (e.frames() <= frame) f.fail("group " + e.group, "has " + std::to_string(e.frames()) + " frames, needs " +
+                                                          std::to_string(frame + 1));
+  if (value_type == H5T_NATIVE_INT32)
+    (void)read_frame<int32_t>(f, e.group + "/value", frame, inner);
+  else
+    (void)read_frame<double>(f, e.group + "/value", frame, inner);
+  (void)read_frame<int64_t>(f, e.group + "/step", frame, {});
+  (void)read_frame<double>(f, e.group + "/time", frame, {});
 }
 
 }  // namespace
@@ -114,6 +142,16 @@ struct H5mdWriter::Impl {
     std::vector<Element*> all{&edges, &position, &image, &velocity, &orientation};
     for (auto& [name, e] : observables) all.push_back(&e);
     return all;
+  }
+  // Frame `frame` of every element reads back (check_h5md_frames).
+  void check_frame(std::size_t frame) const {
+    const hsize_t N = n;
+    check_element_frame(file, edges, H5T_NATIVE_DOUBLE, {3, 3}, frame);
+    check_element_frame(file, position, H5T_NATIVE_DOUBLE, {N, 3}, frame);
+    check_element_frame(file, image, H5T_NATIVE_INT32, {N, 3}, frame);
+    check_element_frame(file, velocity, H5T_NATIVE_DOUBLE, {N, 3}, frame);
+    check_element_frame(file, orientation, H5T_NATIVE_DOUBLE, {N, 4}, frame);
+    for (const auto& [name, e] : observables) check_element_frame(file, e, H5T_NATIVE_DOUBLE, {}, frame);
   }
 };
 
@@ -190,8 +228,10 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, const H5mdSetup& setup
   impl_ = std::move(impl);
 }
 
-H5mdWriter H5mdWriter::reopen(const std::filesystem::path& path, std::size_t keep_frames, std::string display_name) {
-  auto impl = std::make_unique<Impl>(H5File::open(path, H5File::Mode::read_write, std::move(display_name)));
+// Opens the elements of a trajectory written by H5mdWriter and checks that its first `keep_frames`
+// frames are there and the last of them reads back.
+std::unique_ptr<H5mdWriter::Impl> H5mdWriter::open_existing(H5File file, std::size_t keep_frames) {
+  auto impl = std::make_unique<Impl>(std::move(file));
   const H5File& f = impl->file;
   check_trajectory_format(f);
   const std::size_t n = trajectory_size(f);
@@ -214,6 +254,22 @@ H5mdWriter H5mdWriter::reopen(const std::filesystem::path& path, std::size_t kee
   for (Element* e : impl->elements()) complete = std::min(complete, e->frames());
   if (keep_frames > complete)
     f.fail("has " + std::to_string(complete) + " complete frames, cannot keep " + std::to_string(keep_frames));
+  if (keep_frames > 0) impl->check_frame(keep_frames - 1);
+  return impl;
+}
+
+void H5mdWriter::check_continuable(const std::filesystem::path& path, std::size_t frames) {
+  (void)open_existing(H5File::open(path, H5File::Mode::read_only), frames);
+}
+
+void check_h5md_frames(const std::filesystem::path& path, std::size_t frames) {
+  H5mdWriter::check_continuable(path, frames);
+}
+
+H5mdWriter H5mdWriter::reopen(const std::filesystem::path& path, std::size_t keep_frames, std::string display_name) {
+  std::unique_ptr<Impl> impl =
+      open_existing(H5File::open(path, H5File::Mode::read_write, std::move(display_name)), keep_frames);
+  const H5File& f = impl->file;
   for (Element* e : impl->elements()) e->resize(keep_frames);
   impl->frames = keep_frames;
   f.flush();
@@ -300,7 +356,9 @@ H5mdReader::H5mdReader(H5mdReader&&) noexcept = default;
 H5mdReader& H5mdReader::operator=(H5mdReader&&) noexcept = default;
 H5mdReader::~H5mdReader() = default;
 
-H5mdReader::H5mdReader(const std::filesystem::path& path)
+H5mdReader::H5mdReader(const std::filesystem::path& path) : H5mdReader(path, ~std::size_t{0}) {}
+
+H5mdReader::H5mdReader(const std::filesystem::path& path, std::size_t max_frames)
     : impl_(std::make_unique<Impl>(H5File::open(path, H5File::Mode::read_only))) {
   Impl& m = *impl_;
   const H5File& f = m.file;
@@ -321,14 +379,19 @@ H5mdReader::H5mdReader(const std::filesystem::path& path)
   count(traj + "/velocity", {N, 3});
   count(traj + "/orientation", {N, 4});
   for (const std::string& name : f.members("/observables")) count("/observables/" + name, {});
-  m.frames = static_cast<std::size_t>(complete);
-  std::vector<hsize_t> dims;
-  m.times = f.read_dataset_any<double>(traj + "/position/time", dims);
-  m.times.resize(m.frames);
-  m.steps = f.read_dataset_any<int64_t>(traj + "/position/step", dims);
-  m.steps.resize(m.frames);
-  m.edges = f.read_dataset_any<double>(traj + "/box/edges/value", dims);
-  m.edges.resize(9 * m.frames);
+  m.frames = std::min(static_cast<std::size_t>(complete), max_frames);
+  m.times = read_rows<double>(f, traj + "/position/time", m.frames, {});
+  m.steps = read_rows<int64_t>(f, traj + "/position/step", m.frames, {});
+  m.edges = read_rows<double>(f, traj + "/box/edges/value", m.frames, {3, 3});
+  for (std::size_t k = 0; k < m.frames; ++k) {
+    const std::string at = "frame " + std::to_string(k) + ": ";
+    if (!std::isfinite(m.times[k])) f.fail("dataset " + traj + "/position/time", at + "time is not finite");
+    if (k > 0 && m.times[k] < m.times[k - 1])
+      f.fail("dataset " + traj + "/position/time", at + "time " + format_real(m.times[k]) + " before the previous frame's");
+    const double L = m.edges[9 * k];
+    if (!(L > 0.0) || !std::isfinite(L))
+      f.fail("dataset " + traj + "/box/edges/value", at + "box edge " + format_real(L) + " is not positive and finite");
+  }
   m.species = f.read_dataset<int32_t>(traj + "/species", {N});
   m.radius = f.read_dataset<double>(traj + "/radius", {N});
   m.mass = f.read_dataset<double>(traj + "/mass", {N});
@@ -353,9 +416,25 @@ static std::vector<Vec3> to_vec3(const std::vector<double>& flat) {
   return out;
 }
 
+// Rejects the first implausible value of a frame (io/value_checks.hpp).
+template <class T, class Check>
+void check_values(const H5File& f, const std::string& dataset, std::size_t frame, const std::vector<T>& values,
+                  Check&& check) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::string problem = check(values[i]);
+    if (!problem.empty())
+      f.fail("dataset " + dataset, "frame " + std::to_string(frame) + ", particle " + std::to_string(i) + ": " +
+                                       problem + " (damaged file?)");
+  }
+}
+
 std::vector<Vec3> H5mdReader::positions(std::size_t frame) const {
-  if (frame >= impl_->frames) impl_->file.fail("dataset " + traj + "/position/value", "no frame " + std::to_string(frame));
-  return to_vec3(read_frame<double>(impl_->file, traj + "/position/value", frame, {impl_->n, 3}));
+  const std::string dataset = traj + "/position/value";
+  if (frame >= impl_->frames) impl_->file.fail("dataset " + dataset, "no frame " + std::to_string(frame));
+  std::vector<Vec3> r = to_vec3(read_frame<double>(impl_->file, dataset, frame, {impl_->n, 3}));
+  const double L = box_edge(frame);
+  check_values(impl_->file, dataset, frame, r, [&](const Vec3& x) { return implausible_position(x, L); });
+  return r;
 }
 
 std::vector<std::array<int32_t, 3>> H5mdReader::images(std::size_t frame) const {
@@ -377,7 +456,10 @@ std::vector<Vec3> H5mdReader::unwrapped_positions(std::size_t frame) const {
 
 std::vector<Vec3> H5mdReader::velocities(std::size_t frame) const {
   if (frame >= impl_->frames) impl_->file.fail("dataset " + traj + "/velocity/value", "no frame " + std::to_string(frame));
-  return to_vec3(read_frame<double>(impl_->file, traj + "/velocity/value", frame, {impl_->n, 3}));
+  std::vector<Vec3> v = to_vec3(read_frame<double>(impl_->file, traj + "/velocity/value", frame, {impl_->n, 3}));
+  check_values(impl_->file, traj + "/velocity/value", frame, v,
+               [](const Vec3& x) { return implausible_vector(x, "velocity"); });
+  return v;
 }
 
 std::vector<Quat> H5mdReader::orientations(std::size_t frame) const {
@@ -386,20 +468,75 @@ std::vector<Quat> H5mdReader::orientations(std::size_t frame) const {
   const std::vector<double> q = read_frame<double>(impl_->file, traj + "/orientation/value", frame, {impl_->n, 4});
   std::vector<Quat> out(impl_->n);
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = Quat(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+  check_values(impl_->file, traj + "/orientation/value", frame, out, implausible_orientation);
   return out;
 }
 
 std::vector<std::string> H5mdReader::observable_names() const { return impl_->file.members("/observables"); }
 
 std::vector<double> H5mdReader::observable(const std::string& name) const {
-  std::vector<hsize_t> dims;
-  std::vector<double> v = impl_->file.read_dataset_any<double>("/observables/" + name + "/value", dims);
-  v.resize(std::min(v.size(), impl_->frames));
+  const std::string dataset = "/observables/" + name + "/value";
+  std::vector<double> v = read_rows<double>(impl_->file, dataset, impl_->frames, {});
+  const std::string problem = implausible_observable(name, v);
+  if (!problem.empty()) impl_->file.fail("dataset " + dataset, problem + " (damaged file?)");
   return v;
+}
+
+std::string implausible_observable(const std::string& name, const std::vector<double>& values) {
+  const bool energy = name == "translational_kinetic_energy" || name == "rotational_kinetic_energy";
+  const bool all_nan = !values.empty() && std::all_of(values.begin(), values.end(), [](double x) { return std::isnan(x); });
+  if (energy && all_nan) return {};  // overdamped dynamics: no velocities
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const double x = values[k];
+    const std::string at = "frame " + std::to_string(k) + ": ";
+    if (name == "compressibility_factor" && k == 0 && std::isnan(x)) continue;  // no time span yet
+    if (!std::isfinite(x)) return at + "value " + format_real(x) + " is not finite";
+    if ((energy || name == "collisions") && x < 0.0) return at + "value " + format_real(x) + " is negative";
+  }
+  return {};
 }
 
 Provenance H5mdReader::provenance() const { return read_provenance(impl_->file, "/provenance"); }
 
 std::size_t h5md_frame_count(const std::filesystem::path& path) { return H5mdReader(path).frames(); }
+
+void copy_h5md_frames(const std::filesystem::path& from, const std::filesystem::path& to, std::size_t frames) {
+  const H5mdReader in(from, frames);
+  if (in.frames() < frames)
+    throw IoError(from.string() + ": has " + std::to_string(in.frames()) + " complete frames, cannot recover " +
+                  std::to_string(frames));
+  H5mdSetup setup;
+  setup.species = in.species();
+  setup.radius = in.radius();
+  setup.mass = in.mass();
+  setup.provenance = in.provenance();
+  std::map<std::string, std::vector<double>> series;
+  for (const std::string& name : in.observable_names()) {
+    series[name] = in.observable(name);
+    if (std::find(standard_observables.begin(), standard_observables.end(), name) == standard_observables.end())
+      setup.extra_observables.push_back(name);
+  }
+  H5mdWriter out(to, setup, from.string());
+  for (std::size_t k = 0; k < frames; ++k) {
+    const auto position = in.positions(k);
+    const auto image = in.images(k);
+    const auto velocity = in.velocities(k);
+    const auto orientation = in.orientations(k);
+    H5mdFrame f;
+    f.step = in.steps()[k];
+    f.time = in.times()[k];
+    f.box_edge = in.box_edge(k);
+    f.position = position;
+    f.image = image;
+    f.velocity = velocity;
+    f.orientation = orientation;
+    f.translational_kinetic_energy = series.at("translational_kinetic_energy")[k];
+    f.rotational_kinetic_energy = series.at("rotational_kinetic_energy")[k];
+    f.compressibility_factor = series.at("compressibility_factor")[k];
+    for (const std::string& name : setup.extra_observables) f.extra_observables[name] = series.at(name)[k];
+    out.write_frame(f);
+  }
+  out.close();
+}
 
 }  // namespace edbd::io
