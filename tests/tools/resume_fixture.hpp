@@ -19,7 +19,7 @@ inline const std::vector<std::string> kill_config = sets({
     "equilibrate.min_msd_sigma2=0.2",
     "equilibrate.fs_threshold=0.3",
     "equilibrate.q6_max=0.15",
-    "produce.duration=150",
+    "produce.duration=500",
 });
 
 inline std::vector<std::string> stage_args(const fs::path& in, const fs::path& out) {

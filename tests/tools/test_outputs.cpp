@@ -84,7 +84,7 @@ TEST_CASE("two edbd-produce runs on one output: the second fails naming the firs
   INFO("first: " << describe(r));
   REQUIRE(r.status == 0);
   const edbd::io::H5mdReader t(out);  // complete and readable
-  CHECK(t.times().back() - t.times().front() == Approx(150.0));
+  CHECK(t.times().back() - t.times().front() == Approx(500.0));  // the whole produce.duration of resume_fixture.hpp
   CHECK(listing(work.path()) == std::set<std::string>{"a.h5", "t.h5md"});
 }
 

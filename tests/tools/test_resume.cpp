@@ -83,7 +83,8 @@ TEST_CASE("edbd-produce killed ten times and resumed gives the uninterrupted tra
   CHECK(listing(ref) == std::set<std::string>{"t.h5md"});
 
   // Ten kills at fixed-seed pseudo-random moments, resumed each time. The delays, in [0.1, 0.35] s
-  // for an uninterrupted run of ~3.3 s (Release, one idle core), scale with the measured run
+  // for an uninterrupted run of ~3.3 s (Release, one idle core; production 500 since the engine
+  // became faster: at 150 it took 0.8 s and the resumed segments made no progress), scale with the measured run
   // (shorter on faster machines, longer on a loaded one) so that all ten kills hit a running
   // program that made progress (checked).
   const double scale = std::clamp(r.seconds / 3.3, 0.3, 5.0);
@@ -156,7 +157,7 @@ TEST_CASE("resuming (--resume) with another config or seed than the checkpoint i
   const fs::path a = dir / "a.h5", b = dir / "b.h5", t = dir / "t.h5md";
   REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
   REQUIRE(run(equilibrate_program, stage_args(a, b), work.path()).status == 0);
-  // A short run (duration 20 overrides 150), killed soon after its first checkpoint.
+  // A short run (duration 20 overrides 500), killed soon after its first checkpoint.
   const auto args = cat(stage_args(b, t), sets({"produce.duration=20"}));
   {
     Process p(produce_program, args, work.path());
@@ -198,7 +199,7 @@ TEST_CASE("edbd-produce in --stop-after segments gives the uninterrupted traject
   TempDir work("segments-produce");
   const fs::path b = work / "b.h5", ref_out = work / "ref.h5md", out = work / "seg.h5md";
   equilibrated_and_reference(work.path(), b, ref_out);
-  // Three segments of a 150-long production: to 40, to 100 (resumed), then to the end (resumed).
+  // Three segments of a 500-long production: to 40, to 100 (resumed), then to the end (resumed).
   for (const char* stop : {"40", "100"}) {
     std::vector<std::string> args = stage_args(b, out);
     if (std::string(stop) == "100") args.push_back("--resume");
