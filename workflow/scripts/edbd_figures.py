@@ -227,6 +227,11 @@ class Figure:
                 out.append(p)
         return out
 
+    def points_along(self, study, key):
+        """The points of a study sorted by the number `key` (e.g. "system.packing_fraction"), and those numbers."""
+        points = sorted(self.points(study), key=lambda p: float(p.param(key)))
+        return points, np.array([float(p.param(key)) for p in points])
+
     def lange_points(self):
         """Lange's standard system: the smooth series at phi = 0.45 and 0.494, or its two densest points."""
         points = self.points("smooth_phi_series", system__packing_fraction=[0.45, 0.494])

@@ -5,7 +5,7 @@ import numpy as np
 from edbd_figures import Figure, STANDARD_KEYS, common_parameters, errorband, grid
 
 F = Figure(snakemake)  # noqa: F821
-points = sorted(F.points("brownian_friction"), key=lambda p: float(p.param("dynamics.friction")))
+points = F.points_along("brownian_friction", "dynamics.friction")[0]
 fig, ax = grid(2, 2, width=5)
 for p in points:
     mu = p.param("dynamics.friction")

@@ -18,11 +18,10 @@ fig, ax = grid(1, 1, width=10, height=4.2)
 a = ax[0, 0]
 everything = []
 for study, name, marker in series:
-    points = sorted(F.points(study), key=lambda p: float(p.param("system.packing_fraction")))
+    points, phi = F.points_along(study, "system.packing_fraction")
     if not points:
         continue
     everything += points
-    phi = np.array([float(p.param("system.packing_fraction")) for p in points])
     rule = points[0].param("dynamics.rule")
     mu = points[0].param("dynamics.friction")
     label = f"{name} ({rule}" + (f", mu = {mu:g})" if name == "rough" else ")")
@@ -43,11 +42,10 @@ bd_series = [
 notes = []
 if kind == "translational":
     for study, marker, name in bd_series:
-        points = sorted(F.points(study), key=lambda p: float(p.param("system.packing_fraction")))
+        points, phi = F.points_along(study, "system.packing_fraction")
         if not points:
             continue
         everything += points
-        phi = np.array([float(p.param("system.packing_fraction")) for p in points])
         v = np.array([p.scalar("D_t_long_over_D0") for p in points])
         dt = {f"{float(p.param('dynamics.bd_time_step')) * p.D0 / p.sigma ** 2:.2g}" for p in points}
         a.errorbar(phi, v[:, 0], yerr=v[:, 1], fmt=marker + "--", mfc="none",
@@ -65,7 +63,7 @@ if kind == "translational":
             step = float(bd[phi0].param("dynamics.bd_time_step")) * bd[phi0].D0 / bd[phi0].sigma ** 2
             notes.append(f"  {phi0:<6g} {e:.4f} +- {se:.4f}               {b:.4f} +- {sb:.4f}"
                          f"                        {step:.3g}          {z:+.1f}")
-    tomilov = sorted(F.points("tomilov_soft_spheres"), key=lambda p: float(p.param("system.packing_fraction")))
+    tomilov = F.points_along("tomilov_soft_spheres", "system.packing_fraction")[0]
     if tomilov:
         p0 = tomilov[0]
         notes.append(

@@ -7,7 +7,7 @@ rows = [("energy_conserving_newtonian", "Newtonian"), ("energy_conserving_browni
 fig, ax = grid(2, 3)
 everything = []
 for r, (study, mode) in enumerate(rows):
-    points = sorted(F.points(study), key=lambda p: float(p.param("dynamics.impulse_angle")))
+    points = F.points_along(study, "dynamics.impulse_angle")[0]
     everything += points
     if not points:
         for a in ax[r]:

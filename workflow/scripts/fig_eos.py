@@ -9,11 +9,10 @@ eos = F.global_theory("equation-of-state")
 fig, ax = grid(1, 2, width=5)
 everything = []
 for study, name, marker in (("smooth_phi_series", "smooth", "o"), ("rough_phi_series", "rough", "s")):
-    points = sorted(F.points(study), key=lambda p: float(p.param("system.packing_fraction")))
+    points, phi = F.points_along(study, "system.packing_fraction")
     if not points:
         continue
     everything += points
-    phi = np.array([float(p.param("system.packing_fraction")) for p in points])
     z = np.array([p.scalar("compressibility_factor") for p in points])
     cs = np.interp(phi, eos["packing_fraction"], eos["Z_carnahan_starling"])
     rule = points[0].param("dynamics.rule")

@@ -4,7 +4,7 @@ import numpy as np
 from edbd_figures import Figure, STANDARD_KEYS, common_parameters, errorband, grid
 
 F = Figure(snakemake)  # noqa: F821
-points = sorted(F.points("free_particle"), key=lambda p: p.param("system.packing_fraction"))
+points = F.points_along("free_particle", "system.packing_fraction")[0]
 fig, ax = grid(1, 3)
 dilute = F.global_theory("diffusion")
 for p in points:

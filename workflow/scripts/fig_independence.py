@@ -9,7 +9,7 @@ studies = [("radius_independence", "system.radius", "a"), ("timestep_independenc
 fig, ax = grid(1, 3)
 everything = []
 for col, (study, key, symbol) in enumerate(studies):
-    points = sorted(F.points(study), key=lambda p: float(p.param(key)))
+    points = F.points_along(study, key)[0]
     everything += points
     if not points:
         missing(ax[0, col], f"study {study} not configured")

@@ -13,7 +13,7 @@ fig, ax = grid(1, 2, width=5)
 all_points = []
 for col, (study, title) in enumerate(studies):
     a = ax[0, col]
-    points = sorted(F.points(study), key=lambda p: float(p.param("dynamics.friction")))
+    points = F.points_along(study, "dynamics.friction")[0]
     all_points += points
     if not points:
         missing(a, f"study {study} not configured")

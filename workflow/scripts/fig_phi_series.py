@@ -7,7 +7,7 @@ fig, ax = grid(1, 3)
 everything = []
 p2_series = "rough" if F.points("rough_phi_series") else "smooth"
 for col, (study, name) in enumerate((("smooth_phi_series", "smooth"), ("rough_phi_series", "rough"))):
-    points = sorted(F.points(study), key=lambda p: float(p.param("system.packing_fraction")))
+    points = F.points_along(study, "system.packing_fraction")[0]
     everything += points
     for p in points:
         d = p.table("dynamics")
