@@ -48,7 +48,8 @@
 //       with dt_r infinite, and a rule that never changes spins, e.g. smooth): free rotation;
 //     - q6 with fewer than 1 bond per particle within the Q6 cutoff (a dilute gas: Q6 of a few
 //       bonds is noise, e.g. the FCC-like 0.57 at phi = 0.001);
-//     - contact_value with too few pairs near contact, or an error above half its value.
+//     - contact_value with too few pairs near contact, or an error above half its value;
+//     - collision_rate, mean_free_time of time-stepping Brownian dynamics: no collisions.
 #include <cstddef>
 #include <functional>
 #include <limits>

@@ -124,8 +124,26 @@ SystemResult analyse_system(const std::string& path, const cli::Config& config) 
     for (std::size_t f = 0; f < frames; ++f) kT[f] = kinetic_temperature(e_tr[f]);
   const auto z = analysis::compressibility_factor(times, reader.observable("collision_virial"), kT,
                                                   static_cast<double>(n));
+  // Newtonian runs: kT(t) = 2 <E_tr>/3 per particle, i.e. over 3N degrees of freedom (the total
+  // momentum's 3 are counted; 2E/3(N-1) would be 0.07 % higher at N = 1372).
   out.estimates["compressibility_factor"] =
-      measured(z.mean, z.error, times.front(), times.back(), z.blocks, "collision virial, block average");
+      measured(z.mean, z.error, times.front(), times.back(), z.blocks,
+               brownian ? "collision virial, block average, kT of the bath"
+                        : "collision virial, block average, kT = 2 E_tr / (3 N) (not 3 (N - 1))");
+
+  // Collisions per particle and unit time and the mean free time 1 / rate (physics.md sec. 6), with
+  // block errors; time-stepping Brownian dynamics has no collisions (its counter holds steps).
+  if (config.dynamics.method == cli::DynamicsMethod::brownian_dynamics) {
+    const std::string none = "no collisions: dynamics.method = brownian-dynamics steps a continuous potential";
+    out.estimates["collision_rate"] = measured(std::nan(""), std::nan(""), times.front(), times.back(), 0, none);
+    out.estimates["mean_free_time"] = out.estimates["collision_rate"];
+  } else {
+    const auto rate = analysis::collision_rate(times, reader.observable("collisions"), static_cast<double>(n));
+    out.estimates["collision_rate"] =
+        measured(rate.mean, rate.error, times.front(), times.back(), rate.blocks, "2 dC / (N dt), block average");
+    out.estimates["mean_free_time"] = measured(1.0 / rate.mean, rate.error / (rate.mean * rate.mean), times.front(),
+                                               times.back(), rate.blocks, "1 / collision_rate");
+  }
 
   // Time correlations over the production schedule's origins.
   analysis::LagOptions lags;
@@ -315,16 +333,16 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
     // scale tau_t = a^2 / D0 and, with a rotational bath, Dr0 = kT dt_r / (2 I), tau_r = 1 / Dr0;
     // the measured D also normalised by them.
     const double d0 = theory::edbd_translational_diffusion(config.system.kT, config.system.mass, config.dynamics.dt_t);
-    scalars["D0"] = {d0, 0.0};
-    scalars["tau_t"] = {theory::translational_time_scale(config.system.radius, d0), 0.0};
+    scalars["D0"] = {d0, 0.0, ""};
+    scalars["tau_t"] = {theory::translational_time_scale(config.system.radius, d0), 0.0, ""};
     scalars["D_t_long_over_D0"] = {scalars["D_t_long"].value / d0, scalars["D_t_long"].error / d0,
                                    scalars["D_t_long"].reason};
     scalars["D_t_short_over_D0"] = {scalars["D_t_short"].value / d0, scalars["D_t_short"].error / d0,
                                     scalars["D_t_short"].reason};
     if (std::isfinite(config.dynamics.dt_r)) {
       const double dr0 = theory::edbd_rotational_diffusion(config.system.kT, cli::moment_of_inertia(config), config.dynamics.dt_r);
-      scalars["Dr0"] = {dr0, 0.0};
-      scalars["tau_r"] = {theory::rotational_time_scale(dr0), 0.0};
+      scalars["Dr0"] = {dr0, 0.0, ""};
+      scalars["tau_r"] = {theory::rotational_time_scale(dr0), 0.0, ""};
       scalars["D_r_over_Dr0"] = {scalars["D_r"].value / dr0, scalars["D_r"].error / dr0, scalars["D_r"].reason};
     }
   }

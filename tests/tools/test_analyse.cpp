@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "io/hdf5.hpp"
+#include "theory/hard_sphere_theory.hpp"
 #include "tool_runner.hpp"
 
 using namespace tools_test;
@@ -177,4 +178,36 @@ TEST_CASE("edbd-analyse writes scalars without meaning as NaN with the reason, p
   // A scalar with meaning has no reason.
   CHECK(std::isfinite(file.read_attribute<double>("/scalars/compressibility_factor", "value")));
   CHECK_FALSE(file.has_attribute("/scalars/compressibility_factor", "reason"));
+}
+
+TEST_CASE("edbd-analyse: collision rate and mean free time of a dilute gas match Enskog",
+          "[tools][analyse][collisions]") {
+  // Newtonian smooth spheres at phi = 0.05 from random insertion, about 38000 collisions: the
+  // mean free time 1 / Gamma against Enskog with the Carnahan-Starling contact value (exact to
+  // about 1 % at this density; the 3 % tolerance is at least 5 of the reported standard errors).
+  TempDir work("analyse-collisions");
+  const fs::path dir = work.path(), init = dir / "a.h5", traj = dir / "t.h5md", out = dir / "res.h5";
+  const double phi = 0.05, radius = 0.7, mass = 2.3, kT = 0.6;
+  const auto config = sets({"system.n_particles=500", "system.packing_fraction=0.05", "system.radius=0.7",
+                            "system.mass=2.3", "system.kT=0.6", "init.method=random", "dynamics.mode=newtonian",
+                            "dynamics.rule=smooth", "produce.duration=300", "produce.observable_interval=3"});
+  REQUIRE(run(init_program, cat(config, {"-q", "--output", init.string()}), dir).status == 0);
+  REQUIRE(run(produce_program, cat(config, {"-q", "--input", init.string(), "--output", traj.string()}), dir).status == 0);
+  const Result r = run(analyse_program, cat(config, {"-q", "--input", traj.string(), "--output", out.string()}), dir);
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  const auto file = edbd::io::H5File::open(out);
+  const auto value = [&](const std::string& name, const char* what) {
+    return file.read_attribute<double>("/scalars/" + name, what);
+  };
+  const double rate = value("collision_rate", "value"), rate_error = value("collision_rate", "error");
+  const double tau = value("mean_free_time", "value"), tau_error = value("mean_free_time", "error");
+  const double enskog = edbd::theory::enskog_mean_free_time_cs(phi, 2.0 * radius, kT, mass);
+  INFO("collision rate " << rate << " +- " << rate_error << ", mean free time " << tau << " +- " << tau_error
+                         << ", Enskog " << enskog);
+  CHECK(tau * rate == Approx(1.0).epsilon(1e-12));
+  CHECK(tau_error / tau == Approx(rate_error / rate).epsilon(1e-12));
+  REQUIRE(tau_error / tau < 0.006);
+  CHECK(std::abs(tau / enskog - 1.0) < 0.03);
+  CHECK_FALSE(file.has_attribute("/scalars/mean_free_time", "reason"));
 }

@@ -102,6 +102,14 @@ TEST_CASE("brownian-dynamics mode: equilibrate, produce, resume bitwise and anal
   CHECK(d < 1.0);
   CHECK(z > 1.5);
   CHECK(z_err < 0.05 * z);
+  // No collisions in a continuous potential: the collision rate and mean free time are NaN with
+  // their reason.
+  const auto file = edbd::io::H5File::open(results);
+  for (const char* name : {"collision_rate", "mean_free_time"}) {
+    INFO(name);
+    CHECK(std::isnan(scalar(results, name)));
+    CHECK(file.read_string_attribute(std::string("/scalars/") + name, "reason").find("no collisions") != std::string::npos);
+  }
 }
 
 TEST_CASE("brownian-dynamics mode: settings that would be ignored are one clear error", "[tools][bd]") {
