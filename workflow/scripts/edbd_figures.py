@@ -127,13 +127,14 @@ class Point:
 
     @property
     def D0(self):
-        """Free translational diffusion coefficient of the scheme, as analysed (scalars file)."""
-        return self.scalar("D_t_long")[0] / self.scalar("D_t_long_over_D0")[0]
+        """Free translational diffusion coefficient of the scheme, kT dt_t / (2m): edbd-analyse's exact
+        scalar (Brownian runs), not a ratio of fits (a failed fit would make it NaN)."""
+        return self.scalar("D0")[0]
 
     @property
     def tau_t(self):
-        """tau_t = a^2 / D_0 (physics.md sec. 4)."""
-        return float(self.param("system.radius")) ** 2 / self.D0
+        """tau_t = a^2 / D_0 (physics.md sec. 4): edbd-analyse's scalar."""
+        return self.scalar("tau_t")[0]
 
     def file(self, *parts):
         """A file of the point's folder, if the job declares it (Inputs)."""
