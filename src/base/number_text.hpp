@@ -4,6 +4,7 @@
 // written and read again is the same bits.
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace edbd {
@@ -36,6 +37,18 @@ inline std::string format_real(double x, RealStyle style = RealStyle::yaml) {
   std::string s;
   append_real(s, x, style);
   return s;
+}
+
+// A size in bytes for messages, in binary units with one decimal above the bytes ("300.0 KiB",
+// "2.7 TiB"): disk space and memory.
+inline std::string byte_text(double bytes) {
+  static const char* const units[] = {"KiB", "MiB", "GiB", "TiB", "PiB"};
+  if (bytes < 1024.0) return std::to_string(static_cast<long long>(bytes)) + " bytes";
+  int u = 0;
+  for (bytes /= 1024.0; bytes >= 1024.0 && u < 4; bytes /= 1024.0) ++u;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f %s", bytes, units[u]);
+  return buf;
 }
 
 }  // namespace edbd

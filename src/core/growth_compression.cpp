@@ -44,7 +44,8 @@ namespace {
 class GrowingSpheres {
  public:
   GrowingSpheres(const ParticleState& s, const Box& box, double t_stop, const GrowthCompressionOptions& o)
-      : box_(box),
+      : start_volume_(sphere_volume(s)),
+        box_(box),
         options_(o),
         g_(o.growth_rate),
         t_stop_(t_stop),
@@ -110,10 +111,8 @@ class GrowingSpheres {
   std::size_t size() const { return kin_.size(); }
   double scale(double t) const { return 1.0 + g_ * t; }
   double packing_fraction() const {
-    double v = 0.0;
-    for (const Kinematics& k : kin_) v += k.radius * k.radius * k.radius;
     const double s = scale(now_);
-    return 4.0 / 3.0 * pi * v * s * s * s / box_.volume();
+    return start_volume_ * s * s * s / box_.volume();
   }
   // Particle k of the internal (spatially sorted) order and its index in the given state.
   const Kinematics& particle(uint32_t k) const { return kin_[k]; }
@@ -187,11 +186,7 @@ class GrowingSpheres {
     std::vector<uint64_t> key(n);
     for (uint32_t i = 0; i < n; ++i) {
       const auto c = cells_.coords(cells_.cell_at(kin_[i].position));
-      uint64_t code = 0;
-      for (int bit = 0; bit < 21; ++bit)
-        for (int k = 0; k < 3; ++k)
-          code |= static_cast<uint64_t>((static_cast<uint32_t>(c[k]) >> bit) & 1u) << (3 * bit + k);
-      key[i] = code;
+      key[i] = morton_code({static_cast<uint32_t>(c[0]), static_cast<uint32_t>(c[1]), static_cast<uint32_t>(c[2])});
     }
     std::vector<uint32_t> order(n);
     for (uint32_t i = 0; i < n; ++i) order[i] = i;
@@ -325,6 +320,7 @@ class GrowingSpheres {
   std::vector<Kinematics> kin_;  // radius = the start radius a_i; a_i(t) = a_i s(t)
   std::vector<double> mass_;
   std::vector<uint32_t> id_;     // index in the given state of each internal particle
+  double start_volume_;          // sum of the spheres' volumes at the start radii
   Box box_;
   GrowthCompressionOptions options_;
   double g_, t_stop_, contact_end_, skin_;

@@ -21,15 +21,14 @@ Vec3 uniform_in_ball(RandomStream& rng, double rho) {
   }
 }
 
-// Interleaved bits of three 21-bit coordinates.
+}  // namespace
+
 uint64_t morton_code(const std::array<uint32_t, 3>& c) {
   uint64_t code = 0;
   for (int bit = 0; bit < 21; ++bit)
     for (int k = 0; k < 3; ++k) code |= static_cast<uint64_t>((c[k] >> bit) & 1u) << (3 * bit + k);
   return code;
 }
-
-}  // namespace
 
 double sphere_volume(const ParticleState& s) {
   double v = 0.0;

@@ -1,6 +1,7 @@
 #pragma once
 // Initial configurations (physics.md section 5). Radii, masses and inertia are taken from the
 // given state; only positions, velocities, spins and orientations are set.
+#include <array>
 #include <cstdint>
 
 #include "core/box.hpp"
@@ -10,6 +11,10 @@ namespace edbd {
 
 // Total sphere volume sum (4/3) pi a_i^3.
 double sphere_volume(const ParticleState& s);
+
+// Z-curve (Morton) order of a cell: the interleaved bits of three 21-bit coordinates (neighbouring
+// cells get nearby codes, so particles numbered in this order share cache lines and pages).
+uint64_t morton_code(const std::array<uint32_t, 3>& c);
 
 // FCC lattice of N = 4 n^3 sites in the cubic box of packing fraction phi, each particle
 // displaced uniformly inside a ball of radius f (r_max - a_max), r_max = half the

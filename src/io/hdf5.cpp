@@ -8,6 +8,8 @@
 #include <cstring>
 #include <numeric>
 
+#include "base/number_text.hpp"
+
 namespace edbd::io {
 
 namespace {
@@ -79,13 +81,6 @@ std::string read_failure() {
                   : "unreadable (truncated or corrupt file?)";
 }
 
-std::string byte_text(unsigned long long bytes) {
-  if (bytes < 10 * 1024ULL) return std::to_string(bytes) + " bytes";
-  if (bytes < 10 * 1024ULL * 1024) return std::to_string(bytes / 1024) + " KiB";
-  if (bytes < 10 * 1024ULL * 1024 * 1024) return std::to_string(bytes / (1024 * 1024)) + " MiB";
-  return std::to_string(bytes / (1024ULL * 1024 * 1024)) + " GiB";
-}
-
 PropListId file_access_list() {
   PropListId fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
@@ -111,8 +106,8 @@ std::string describe_os_error(int err, const std::filesystem::path& file) {
   struct statvfs fs {};
   if (::statvfs(dir.c_str(), &fs) == 0) {
     const unsigned long long unit = fs.f_frsize ? fs.f_frsize : fs.f_bsize;
-    text += " (disk full: the file system of " + dir.string() + " has " + byte_text(fs.f_bavail * unit) +
-            " free of " + byte_text(fs.f_blocks * unit) + ")";
+    text += " (disk full: the file system of " + dir.string() + " has " + byte_text(double(fs.f_bavail) * double(unit)) +
+            " free of " + byte_text(double(fs.f_blocks) * double(unit)) + ")";
   } else {
     text += " (disk full: the file system of " + dir.string() + ")";
   }

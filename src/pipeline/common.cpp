@@ -43,13 +43,6 @@ struct MemoryUse {
 constexpr MemoryUse memory_use[] = {{"edbd-init", 200}, {"edbd-equilibrate", 850}, {"edbd-produce", 700}};
 constexpr double base_bytes = 64.0 * (1 << 20);
 
-std::string gib(double bytes) {
-  char buf[64];
-  if (bytes >= double(1ull << 40)) std::snprintf(buf, sizeof buf, "%.1f TiB", bytes / double(1ull << 40));
-  else std::snprintf(buf, sizeof buf, "%.1f GiB", bytes / double(1ull << 30));
-  return buf;
-}
-
 // The first number of a file such as /sys/fs/cgroup/memory.max ("max" or missing: 0).
 double number_in(const char* path) {
   std::ifstream in(path);
@@ -80,24 +73,30 @@ double machine_memory_bytes() {
   return bytes;
 }
 
-double memory_needed_bytes(const std::string& program, uint64_t n_particles) {
+namespace {
+// The measured use of a program, or nullptr for one that was not measured.
+const MemoryUse* memory_use_of(const std::string& program) {
   for (const MemoryUse& m : memory_use)
-    if (m.program == program) return base_bytes + m.bytes_per_particle * static_cast<double>(n_particles);
-  return 0.0;
+    if (m.program == program) return &m;
+  return nullptr;
+}
+}  // namespace
+
+double memory_needed_bytes(const std::string& program, uint64_t n_particles) {
+  const MemoryUse* m = memory_use_of(program);
+  return m ? base_bytes + m->bytes_per_particle * static_cast<double>(n_particles) : 0.0;
 }
 
 void check_memory(const cli::Invocation& invocation) {
   const uint64_t n = invocation.config.system.n_particles;
   const double need = memory_needed_bytes(invocation.program, n), have = machine_memory_bytes();
   if (need == 0.0 || have == 0.0 || need <= have) return;
-  double per_particle = 0.0;
-  for (const MemoryUse& m : memory_use)
-    if (m.program == invocation.program) per_particle = m.bytes_per_particle;
+  const double per_particle = memory_use_of(invocation.program)->bytes_per_particle;
   const double available = available_bytes();
-  throw std::runtime_error("system.n_particles = " + std::to_string(n) + " needs about " + gib(need) +
+  throw std::runtime_error("system.n_particles = " + std::to_string(n) + " needs about " + byte_text(need) +
                            " of memory (" + std::to_string(static_cast<int>(per_particle)) +
                            " bytes per particle, as measured for " + invocation.program + "), this machine has " +
-                           gib(have) + (available > 0.0 ? " (" + gib(available) + " available)" : std::string()) +
+                           byte_text(have) + (available > 0.0 ? " (" + byte_text(available) + " available)" : std::string()) +
                            ": use fewer particles or a machine with more memory");
 }
 
