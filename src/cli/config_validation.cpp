@@ -14,16 +14,12 @@ namespace {
 [[noreturn]] void config_fail(const std::string& msg) { throw ConfigError(msg); }
 
 bool is_fcc_count(uint64_t n, uint64_t& cells) {
-  if (n % 4 != 0) {
-    cells = 0;
-    return false;
-  }
-  const uint64_t m = n / 4;
+  const uint64_t m = n / 4;  // cells = floor(cbrt(floor(N / 4))): 4 cells^3 <= N < 4 (cells + 1)^3
   uint64_t c = static_cast<uint64_t>(std::llround(std::cbrt(static_cast<double>(m))));
   while (c * c * c > m) --c;
   while ((c + 1) * (c + 1) * (c + 1) <= m) ++c;
   cells = c;
-  return c * c * c == m;
+  return n % 4 == 0 && c * c * c == m;
 }
 
 // dynamics.method and the bd_* keys: each key only where it has an effect.

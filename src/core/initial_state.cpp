@@ -136,6 +136,11 @@ void assign_maxwell_boltzmann(ParticleState& s, double kT, uint64_t seed) {
     const double scale = std::sqrt(1.5 * (n - 1) * kT / energy);
     for (auto& v : s.velocity) v *= scale;
   }
+  // Spins: no conserved total to remove, so 3 N rotational degrees of freedom.
+  if (n > 0) {
+    const double scale = std::sqrt(1.5 * n * kT / s.rotational_kinetic_energy());
+    for (auto& w : s.spin) w *= scale;
+  }
 }
 
 void assign_random_orientations(ParticleState& s, uint64_t seed) {

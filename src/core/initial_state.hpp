@@ -28,7 +28,8 @@ Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed,
 Box place_randomly(ParticleState& s, double phi, uint64_t seed, uint64_t max_attempts = 1000000);
 
 // Maxwell-Boltzmann velocities N(0, kT/m_i) with zero total momentum, rescaled so that the
-// translational kinetic energy is exactly (3/2)(N - 1) kT; spins N(0, kT/I_i).
+// translational kinetic energy is exactly (3/2)(N - 1) kT; spins N(0, kT/I_i), rescaled so that
+// the rotational kinetic energy is exactly (3/2) N kT.
 void assign_maxwell_boltzmann(ParticleState& s, double kT, uint64_t seed);
 
 // Uniformly random orientations (Haar measure on the unit quaternions).

@@ -59,6 +59,18 @@ struct ParticleState {
     for (double r : radius) a = r > a ? r : a;
     return a;
   }
+
+  // Kinetic energies sum_i m_i v_i^2 / 2 and sum_i I_i w_i^2 / 2.
+  double translational_kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < size(); ++i) e += 0.5 * mass[i] * velocity[i].squaredNorm();
+    return e;
+  }
+  double rotational_kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < size(); ++i) e += 0.5 * inertia[i] * spin[i].squaredNorm();
+    return e;
+  }
 };
 
 }  // namespace edbd

@@ -8,6 +8,8 @@
 
 #include "base/number_text.hpp"
 #include "core/random.hpp"
+#include "cli/config_registry.hpp"
+#include "io/state_file.hpp"
 #include "io/tables.hpp"
 #include "pipeline/stages.hpp"
 #include "theory/free_brownian.hpp"
@@ -81,7 +83,9 @@ std::string theory_curves_help() {
          "                     homogeneous cooling (dynamics.mode newtonian only) under the configured\n"
          "                     dynamics.rule, molecular chaos, Enskog rate with the Carnahan-Starling\n"
          "                     contact value at system.packing_fraction; T = m<v^2>/3, I<w^2>/3, E = 3T/2\n"
-         "                     per particle; T = system.kT at t = 0; 400 times in [0, produce.duration]\n"
+         "                     per particle; at t = 0 T = system.kT, or with --input STATE... the mean\n"
+         "                     over the start states of 2 E_tr/(3N) and 2 E_rot/(3N) (made with this\n"
+         "                     config's system.* values); 400 times in [0, produce.duration]\n"
          "                     (linear and log-spaced). Per-collision energy changes by Monte Carlo of the\n"
          "                     rule (seed from run.seed). The TC model is not homogeneous: dynamics.tc_time\n"
          "                     is ignored (a note says so).\n"
@@ -183,7 +187,26 @@ Table free_particle_curve(const cli::Config& config) {
        {"p2_newtonian_rotor", newtonian_rotor(2)}});
 }
 
-Table cooling_curve(const cli::Config& config, std::ostream& log) {
+CoolingStart cooling_start(const cli::Config& config, const std::vector<std::string>& states) {
+  if (states.empty()) return {config.system.kT, config.system.kT};
+  CoolingStart mean;
+  for (const std::string& path : states) {
+    const io::StateFile state = io::read_state_file(path);
+    const cli::Config made_with = cli::parse_config(state.provenance.config_yaml, path + " (provenance)");
+    for (const std::string& name : cli::keys_of("system")) {
+      const std::string key = "system." + name;
+      if (cli::get_value(made_with, key) != cli::get_value(config, key))
+        throw cli::ConfigError(path + " was made with " + key + " = " + cli::get_value(made_with, key) +
+                               ", the config has " + cli::get_value(config, key) + ": not a start state of this curve");
+    }
+    const double energy_per_T = 1.5 * static_cast<double>(state.particles.size());  // E = (3/2) N T
+    mean.T_tr += state.particles.translational_kinetic_energy() / energy_per_T / states.size();
+    mean.T_rot += state.particles.rotational_kinetic_energy() / energy_per_T / states.size();
+  }
+  return mean;
+}
+
+Table cooling_curve(const cli::Config& config, std::ostream& log, const CoolingStart& start) {
   if (config.dynamics.mode != cli::DynamicsMode::newtonian)
     throw cli::UsageError("cooling needs dynamics.mode newtonian");
   if (config.dynamics.tc_time > 0.0)
@@ -199,7 +222,8 @@ Table cooling_curve(const cli::Config& config, std::ostream& log) {
       theory::draw_collision_samples(cooling_samples, stage_seed(config.run.seed, RunStage::theory_cooling));
   const auto table = theory::tabulate_collision_averages(rule, gas.species, kT, cooling_table_points, samples);
   const auto states =
-      theory::integrate_kinetic_cooling(table, gas, kT, kT, cooling_times(config), cooling_steps_per_collision);
+      theory::integrate_kinetic_cooling(table, gas, start.T_tr, start.T_rot, cooling_times(config),
+                                        cooling_steps_per_collision);
   std::vector<double> t, T_tr, T_rot, E_tr, E_rot;
   for (const auto& s : states) {
     t.push_back(s.t);
@@ -230,23 +254,34 @@ Table state_point_curve(const cli::Config& config) {
   return t;
 }
 
-Table theory_curve(const std::string& curve, const cli::Config& config, std::ostream& log) {
+Table theory_curve(const std::string& curve, const cli::Config& config, std::ostream& log,
+                   const CoolingStart& start) {
   if (curve == "equation-of-state") return equation_of_state_curve();
   if (curve == "rdf") return rdf_curve(config);
   if (curve == "structure-factor") return structure_factor_curve(config);
   if (curve == "diffusion") return diffusion_curve();
   if (curve == "free-particle") return free_particle_curve(config);
-  if (curve == "cooling") return cooling_curve(config, log);
+  if (curve == "cooling") return cooling_curve(config, log, start);
   if (curve == "state-point") return state_point_curve(config);
   std::string names;
   for (const auto& n : theory_curve_names()) names += (names.empty() ? "" : ", ") + n;
   throw cli::UsageError("--curve '" + curve + "' is not one of " + names);
 }
 
-int write_theory_curve(const cli::Invocation& invocation, const std::string& curve) {
+int write_theory_curve(const cli::Invocation& invocation, const std::string& curve,
+                       const std::vector<std::string>& states) {
   if (curve.empty()) throw cli::UsageError("--curve is required (see --help)");
-  const io::OutputLock lock = claim_outputs(invocation, {{"--output", invocation.output}}, {});
-  const Table table = theory_curve(curve, invocation.config, invocation.log());
+  if (!states.empty() && curve != "cooling")
+    throw cli::UsageError("--input (start states) is read only by --curve cooling, not by --curve " + curve);
+  std::vector<io::NamedFile> inputs;
+  for (const std::string& path : states) inputs.push_back({"--input", path});
+  const io::OutputLock lock = claim_outputs(invocation, {{"--output", invocation.output}}, inputs);
+  const CoolingStart start = cooling_start(invocation.config, states);
+  if (!states.empty())
+    invocation.log() << invocation.program << ": cooling from the mean of " << states.size()
+                     << " start states: T_tr = " << format_real(start.T_tr) << ", T_rot = " << format_real(start.T_rot)
+                     << " (system.kT = " << format_real(invocation.config.system.kT) << ")\n";
+  const Table table = theory_curve(curve, invocation.config, invocation.log(), start);
   io::write_csv(invocation.output, table);
   invocation.log() << invocation.program << ": wrote " << curve << " (" << table.rows() << " rows) to "
                    << invocation.output << "\n";

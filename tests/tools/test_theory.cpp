@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "io/state_file.hpp"
 #include "theory/free_brownian.hpp"
 #include "theory/hard_sphere_theory.hpp"
 #include "tool_runner.hpp"
@@ -237,6 +238,70 @@ TEST_CASE("edbd-theory: homogeneous cooling", "[tools][theory][cooling][slow]") 
   // elastic smooth spheres: nothing changes
   const Csv el = run_curve(work, "cooling", {"dynamics.mode=newtonian"});
   for (std::size_t j = 0; j < el.rows; ++j) CHECK(el["T_translational"][j] == Approx(0.65).epsilon(1e-14));
+}
+
+TEST_CASE("edbd-theory: cooling starts from the start states' mean T_tr and T_rot", "[tools][theory][cooling][slow]") {
+  TempDir work("theory-cool-states");
+  const std::vector<std::string> settings = cat(base_settings, cat(newtonian_cooling, {"system.n_particles=108"}));
+  // Two states of edbd-init; the second heated (x1.2 in v) and its spins cooled (x0.8 in w), so that
+  // the two have other temperatures and T_rot != T_tr.
+  std::vector<std::string> states;
+  double T_tr = 0.0, T_rot = 0.0;  // expected: mean over the states of 2 E / (3 N)
+  for (const int seed : {1, 2}) {
+    const fs::path state = work / ("init-" + std::to_string(seed) + ".h5");
+    const Result r = run(init_program, cat(sets(settings), {"--seed", std::to_string(seed), "--output", state.string()}),
+                         work.path());
+    INFO(describe(r));
+    REQUIRE(r.status == 0);
+    edbd::io::StateFile s = edbd::io::read_state_file(state);
+    if (seed == 2) {
+      for (auto& v : s.particles.velocity) v *= 1.2;
+      for (auto& w : s.particles.spin) w *= 0.8;
+      edbd::io::write_state_file(state, s);
+    }
+    double e_tr = 0.0, e_rot = 0.0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+      e_tr += 0.5 * 1.7 * s.particles.velocity[i].squaredNorm();
+      e_rot += 0.5 * (0.4 * 1.7 * 0.8 * 0.8) * s.particles.spin[i].squaredNorm();  // I = k m a^2
+    }
+    T_tr += e_tr / (1.5 * 108) / 2, T_rot += e_rot / (1.5 * 108) / 2;
+    states.push_back(state.string());
+  }
+  // init's start: E_tr = (3/2)(N - 1) kT and E_rot = (3/2) N kT exactly (issue 11, item 12)
+  CHECK(T_tr == Approx(0.65 * (107.0 / 108.0 + 1.44 * 107.0 / 108.0) / 2).epsilon(1e-12));
+  CHECK(T_rot == Approx(0.65 * (1.0 + 0.64) / 2).epsilon(1e-12));
+  const fs::path csv = work / "cooling.csv";
+  const Result r = run(theory_program, cat(sets(settings), cat({"--curve", "cooling", "--output", csv.string(), "--input"}, states)),
+                       work.path());
+  INFO(describe(r));
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("cooling from the mean of 2 start states") != std::string::npos);
+  const Csv c = read_csv(csv);
+  CHECK(c["T_translational"].front() == Approx(T_tr).epsilon(1e-14));
+  CHECK(c["T_rotational"].front() == Approx(T_rot).epsilon(1e-14));
+  CHECK(c["E_translational"].front() == 1.5 * c["T_translational"].front());
+  CHECK(c["T_translational"].back() < 0.5 * c["T_translational"].front());  // it cools from there
+  // A state of another system is refused, naming the file and the key; so are states for another
+  // curve and the output written over a state.
+  const auto refused = [&](const std::vector<std::string>& args, const std::string& what) {
+    const Result e = run(theory_program, args, work.path());
+    INFO(describe(e));
+    check_one_error_line(e, "edbd-theory");
+    CHECK(e.status == 2);
+    CHECK(e.err.find(what) != std::string::npos);
+  };
+  const fs::path out = work / "refused.csv";
+  refused(cat(sets(cat(settings, {"system.kT=0.7"})), {"--curve", "cooling", "--output", out.string(), "--input", states[0]}),
+          states[0] + " was made with system.kT = 0.65");
+  refused(cat(sets(settings), {"--curve", "rdf", "--output", out.string(), "--input", states[0]}),
+          "read only by --curve cooling");
+  CHECK_FALSE(fs::exists(out));
+  const std::string before = read_text(states[0]);
+  const Result same = run(theory_program, cat(sets(settings), {"--curve", "cooling", "--output", states[0], "--input", states[0]}),
+                          work.path());
+  check_one_error_line(same, "edbd-theory");
+  CHECK(same.status != 0);
+  CHECK(read_text(states[0]) == before);
 }
 
 TEST_CASE("edbd-theory: errors give one line, the exit status and no file", "[tools][theory][errors]") {

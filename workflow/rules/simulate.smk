@@ -120,15 +120,18 @@ rule analyse:
         "--output {output.h5}")
 
 
-# Theory curves from the C++ theory library: per point (at its parameters) and global.
+# Theory curves from the C++ theory library: per point (at its parameters) and global. The
+# cooling curve starts from the mean T_tr and T_rot of the point's start states.
 rule theory_point:
     input:
         prog=program("theory"),
+        states=lambda wc: equilibrated_states(wc.study, wc.point) if wc.curve == "cooling" else [],
     output:
         f"{RESULTS}/{{study}}/{{point}}/theory/{{curve}}.csv",
     params:
         work=job_work("theory"),
         sets=stage_sets("theory"),
+        states=lambda wc, input: " ".join(["--input", *input.states]) if input.states else "",
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
     benchmark:
@@ -137,7 +140,7 @@ rule theory_point:
         runtime=cost_runtime("theory"),
         mem_mb=cost_mem_mb("theory"),
     shell:
-        logged("{input.prog} --curve {wildcards.curve} {params.sets} --output {output}")
+        logged("{input.prog} --curve {wildcards.curve} {params.sets} {params.states} --output {output}")
 
 
 rule theory_global:
