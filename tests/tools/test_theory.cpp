@@ -240,7 +240,7 @@ TEST_CASE("edbd-theory: homogeneous cooling", "[tools][theory][cooling][slow]") 
   for (std::size_t j = 0; j < el.rows; ++j) CHECK(el["T_translational"][j] == Approx(0.65).epsilon(1e-14));
 }
 
-TEST_CASE("edbd-theory: cooling starts from the start states' mean T_tr and T_rot", "[tools][theory][cooling][slow]") {
+TEST_CASE("edbd-theory: cooling starts from the start states' mean T_tr and T_rot", "[tools][theory][cooling]") {
   TempDir work("theory-cool-states");
   const std::vector<std::string> settings = cat(base_settings, cat(newtonian_cooling, {"system.n_particles=108"}));
   // Two states of edbd-init; the second heated (x1.2 in v) and its spins cooled (x0.8 in w), so that
