@@ -87,11 +87,12 @@ std::string theory_curves_help() {
          "                     is ignored (a note says so).\n"
          "  state-point        packing_fraction,Z_carnahan_starling,Z_carnahan_starling_relative_accuracy,\n"
          "                     contact_value_carnahan_starling,D_t_long_over_D0_dilute_limit,\n"
-         "                     energy_equipartition,q6_perfect_fcc: one row of reference numbers at\n"
-         "                     system.packing_fraction and system.kT: CS Z and its accuracy (relative,\n"
-         "                     0.3 %), the dilute Brownian limit D_L/D_0 = 1 - 2 phi, the equipartition\n"
-         "                     energy 3 kT/2 per particle (translational = rotational) and the Q6 of the\n"
-         "                     perfect fcc crystal, 13/(16 sqrt 2).";
+         "                     energy_equipartition,q6_perfect_fcc,freezing_packing_fraction: one row of\n"
+         "                     reference numbers at system.packing_fraction and system.kT: CS Z and its\n"
+         "                     accuracy (relative, 0.3 %), the dilute Brownian limit D_L/D_0 = 1 - 2 phi,\n"
+         "                     the equipartition energy 3 kT/2 per particle (translational = rotational),\n"
+         "                     the Q6 of the perfect fcc crystal, 13/(16 sqrt 2), and the hard-sphere\n"
+         "                     freezing point phi_f = 0.494.";
 }
 
 Table equation_of_state_curve() {
@@ -227,6 +228,7 @@ Table state_point_curve(const cli::Config& config) {
   t.add_column("D_t_long_over_D0_dilute_limit", {theory::dilute_brownian_long_time_ratio(phi)});
   t.add_column("energy_equipartition", {theory::equipartition_energy(config.system.kT)});
   t.add_column("q6_perfect_fcc", {theory::fcc_q6()});
+  t.add_column("freezing_packing_fraction", {theory::freezing_packing_fraction});
   return t;
 }
 

@@ -140,6 +140,10 @@ inline double py_structure_factor_zero(double phi) {
 // Q6 = 13/(16 sqrt 2) = 0.574524 (references.md s3).
 inline double fcc_q6() { return 13.0 / (16.0 * std::sqrt(2.0)); }
 
+// Freezing packing fraction of monodisperse hard spheres, phi_f = 0.494 (melting 0.545; W. G. Hoover,
+// F. H. Ree, J. Chem. Phys. 49, 3609 (1968); references.md s3): the end of the fluid branch.
+inline constexpr double freezing_packing_fraction = 0.494;
+
 // ---------------------------------------------------------------------------------------------
 // Enskog kinetic theory (physics.md s7)
 // ---------------------------------------------------------------------------------------------

@@ -140,7 +140,8 @@ TEST_CASE("edbd-theory: reference numbers at the state point", "[tools][theory]"
   const Csv c = run_curve(work, "state-point");
   check_grid(c,
              "packing_fraction,Z_carnahan_starling,Z_carnahan_starling_relative_accuracy,"
-             "contact_value_carnahan_starling,D_t_long_over_D0_dilute_limit,energy_equipartition,q6_perfect_fcc",
+             "contact_value_carnahan_starling,D_t_long_over_D0_dilute_limit,energy_equipartition,q6_perfect_fcc,"
+             "freezing_packing_fraction",
              1, 0.25, 0.25);
   const double p = 0.25;
   CHECK(c["Z_carnahan_starling"][0] == Approx((1 + p + p * p - p * p * p) / std::pow(1 - p, 3)).epsilon(1e-15));
@@ -149,6 +150,7 @@ TEST_CASE("edbd-theory: reference numbers at the state point", "[tools][theory]"
   CHECK(c["D_t_long_over_D0_dilute_limit"][0] == Approx(1 - 2 * p).epsilon(1e-15));
   CHECK(c["energy_equipartition"][0] == Approx(1.5 * 0.65).epsilon(1e-15));  // 3 kT / 2
   CHECK(c["q6_perfect_fcc"][0] == Approx(13.0 / (16.0 * std::sqrt(2.0))).epsilon(1e-15));
+  CHECK(c["freezing_packing_fraction"][0] == 0.494);  // Hoover and Ree 1968, references.md sec. 3
   const Csv d = run_curve(work, "state-point", {"system.packing_fraction=0.4", "system.kT=2"});
   CHECK(d["D_t_long_over_D0_dilute_limit"][0] == Approx(0.2).epsilon(1e-14));
   CHECK(d["energy_equipartition"][0] == 3.0);

@@ -241,6 +241,11 @@ def analysis_files(study, name):
     return [f"{d}/analysis.h5"] + [f"{d}/analysis.{t}.csv" for t in ANALYSIS_TABLES]
 
 
+def point_theory_files(study, name, curves):
+    """The theory curves of a point: edbd-theory at the point's parameters (made by theory_point)."""
+    return [f"{STUDIES[study]['points'][name]['dir']}/theory/{c}.csv" for c in curves]
+
+
 def study_metadata(study):
     """What a figure script needs to know of a study: its points, their folders and parameters."""
     s = STUDIES[study]
@@ -287,9 +292,9 @@ def figure_inputs(fig):
         states=[],
     )
     for study in figure_studies(fig):
-        for name, p in STUDIES[study]["points"].items():
+        for name in STUDIES[study]["points"]:
             groups["analyses"] += analysis_files(study, name)
-            groups["point_theory"] += [f"{p['dir']}/theory/{c}.csv" for c in fig.get("point_theory", [])]
+            groups["point_theory"] += point_theory_files(study, name, fig.get("point_theory", []))
             if fig.get("states"):
                 groups["states"] += equilibrated_states(study, name)
     return groups

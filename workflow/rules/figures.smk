@@ -16,12 +16,12 @@ FIGURES = {
         script="fig_lange_dynamics.py", studies=["smooth_phi_series"], point_theory=["free-particle"]
     ),
     "fig4_04_equilibration": dict(
-        script="fig_equilibration.py", studies=["smooth_phi_series"], states=True
+        script="fig_equilibration.py", studies=["smooth_phi_series"], point_theory=["state-point"], states=True
     ),
     "fig4_07_newtonian_energies": dict(
         script="fig_newtonian.py",
         studies=["newtonian_thesis_rule", "newtonian_coulomb"],
-        point_theory=["cooling"],
+        point_theory=["cooling", "state-point"],
         kind="energies",
     ),
     "fig4_08_newtonian_msd": dict(
@@ -43,7 +43,7 @@ FIGURES = {
         kind="ratio",
     ),
     "fig4_11_brownian_friction": dict(
-        script="fig_brownian_friction.py", studies=["brownian_friction"], point_theory=["free-particle"]
+        script="fig_brownian_friction.py", studies=["brownian_friction"], point_theory=["free-particle", "state-point"]
     ),
     "fig4_12_energy_conserving": dict(
         script="fig_energy_conserving.py",
@@ -75,6 +75,7 @@ FIGURES = {
         studies=["smooth_phi_series"],
         optional=["rough_phi_series"],
         theory=["equation-of-state"],
+        point_theory=["state-point"],
     ),
 }
 

@@ -147,6 +147,11 @@ class Point:
         """A theory curve at the point's parameters (edbd-theory --curve)."""
         return read_csv(self.file("theory", f"{curve}.csv"))
 
+    def state_point(self, column):
+        """One reference number of the theory library at the point's phi and kT (a column of the
+        one-row curve edbd-theory --curve state-point, e.g. Z_carnahan_starling, q6_perfect_fcc)."""
+        return float(self.theory("state-point")[column][0])
+
     def scalar(self, name):
         """(value, error) of a fitted scalar of analysis.h5 (NaN if the analysis has none)."""
         if self._scalars is None:

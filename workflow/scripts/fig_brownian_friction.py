@@ -24,7 +24,8 @@ if points:
     ax[0, 1].plot(th["time"], th["p2_brownian_rotor"], "k-", lw=0.8, label="free Brownian rotor (exact)")
     ax[0, 1].plot(th["time"], th["p2_rotational_diffusion"], "k:", lw=1, label=r"$e^{-6 D_r t}$")
     F.cite("free particle and free Brownian rotor: docs/physics.md sec. 7 (edbd-theory --curve free-particle)")
-    ax[1, 0].axhline(1.5, color="k", ls=":", lw=1, label="equipartition 3/2 kT")
+    equipartition = points[0].state_point("energy_equipartition") / float(points[0].param("system.kT"))
+    ax[1, 0].axhline(equipartition, color="k", ls=":", lw=1, label="equipartition 3/2 kT")
     mus = np.array([float(p.param("dynamics.friction")) for p in points])
     for name, marker, label in (("D_t_long_over_D0", "o", r"$D_t^{long}/D_0$"), ("D_r_over_Dr0", "s", r"$D_r/D_{r,0}$")):
         v = np.array([p.scalar(name) for p in points])

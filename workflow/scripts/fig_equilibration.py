@@ -6,6 +6,7 @@ from edbd_figures import Figure, grid
 
 F = Figure(snakemake)  # noqa: F821
 points = F.lange_points()
+q6_fcc = points[0].state_point("q6_perfect_fcc")
 fig, ax = grid(1, 4, width=3.6)
 criteria = {}
 for p in points:
@@ -27,16 +28,17 @@ if criteria:
     ax[0, 0].axhline(criteria["min_msd_sigma2"], color="k", ls=":", label="criterion")
     ax[0, 1].axhline(criteria["fs_threshold"], color="k", ls=":", label="criterion")
     ax[0, 2].axhline(criteria["q6_max"], color="k", ls=":", label="q6_max (+ 3 x random-bond Q6)")
-    ax[0, 2].axhline(0.574524, color="grey", ls="--", lw=0.8, label="perfect fcc")
+    ax[0, 2].axhline(q6_fcc, color="grey", ls="--", lw=0.8, label="perfect fcc")
 ax[0, 0].set(xlabel="equilibration time", ylabel=r"MSD / $\sigma^2$", title="displacement since the start")
 ax[0, 1].set(xlabel="equilibration time", ylabel=r"$F_s(k\sigma = 7)$", title="memory of the start")
 ax[0, 2].set(xlabel="equilibration time", ylabel=r"global $Q_6$", yscale="log", title="crystallinity")
 ax[0, 3].set(xlabel="equilibration time", ylabel="solid-like fraction", title="ten Wolde solid bonds")
 for a in ax[0]:
     a.legend(fontsize=7)
-F.cite("perfect fcc Q6 = 0.574524: Steinhardt, Nelson, Ronchetti, Phys. Rev. B 28, 784 (1983)")
+F.cite(f"perfect fcc Q6 = {q6_fcc:.6f}: Steinhardt, Nelson, Ronchetti, Phys. Rev. B 28, 784 (1983) "
+       "(edbd-theory --curve state-point)")
 F.save(fig, "equilibration monitors",
        "edbd-equilibrate's criteria at every check, one line per system: MSD since the start, F_s(k sigma = 7) relative to "
-       "the start (memory of the compressed start), global bond order Q6 (crystal remnants; perfect fcc 0.575) and the "
-       "solid-like fraction. A system is equilibrated when all criteria hold at once; otherwise the stage fails.",
+       "the start (memory of the compressed start), global bond order Q6 (crystal remnants; perfect fcc "
+       f"{q6_fcc:.3f}) and the solid-like fraction. A system is equilibrated when all criteria hold at once; otherwise the stage fails.",
        "equilibration dynamics and criteria: " + ", ".join(f"{k} = {v}" for k, v in criteria.items()))

@@ -39,9 +39,9 @@ for col, (study, title) in enumerate(studies):
             if kind == "energies":
                 for q, style in (("energy_decay_rate_translational", (0, (1, 3))), ("energy_decay_rate_rotational", (0, (3, 3)))):
                     for s in F.reference.scalars(q, mode="newtonian", rule=p.param("dynamics.rule"), friction=mu):
-                        e0 = 1.5 * float(p.param("system.kT"))
+                        e0 = p.state_point("energy_equipartition")  # 3 kT/2 at the start
                         a.plot(t[keep], e0 * np.exp(-s.value * t[keep]), color="grey", ls=style, lw=1)
-                        F.cite(f"grey: the thesis's exponential fit 0.5 exp(-a t), a = {s.value:g} ({q}, mu = {mu:g}): "
+                        F.cite(f"grey: the thesis's exponential fit {e0:g} exp(-a t), a = {s.value:g} ({q}, mu = {mu:g}): "
                                f"{s.source.citation}; {s.how_obtained}")
         else:
             d = p.table("dynamics")

@@ -3,17 +3,17 @@ free value (exact for smooth spheres), and Z against Carnahan-Starling (phi <= 0
 come from each run's own standard error: k SE with k the two-sided 99.73 % Student-t quantile for
 the ensemble's degrees of freedom for the fitted D (3 for one system), k = 3 for Z (block
 averages of ~40 blocks per system), plus the documented accuracy of Carnahan-Starling (0.3 %,
-docs/physics.md sec. 7) for Z. Writes
-results/checks/validation.csv; exits non-zero when a check fails."""
+docs/physics.md sec. 7) for Z. The expected values and that accuracy are the theory library's, from
+each point's edbd-theory --curve state-point. Writes results/checks/validation.csv; exits non-zero
+when a check fails."""
 import csv
 import math
 import os
 import sys
 
-import numpy as np
 from scipy import stats
 
-from edbd_figures import Inputs, logged, read_csv, study_points
+from edbd_figures import Inputs, logged, study_points
 
 
 def coverage(ensemble):
@@ -22,7 +22,6 @@ def coverage(ensemble):
 
 def validate(smk):
     inputs = Inputs(smk)
-    eos = read_csv(inputs(smk.input.theory))
     rows = []
 
     def check(name, p, scalar, expected, allowance=0.0, k=None):
@@ -36,16 +35,16 @@ def validate(smk):
     free = sorted(points.get("free_particle", []), key=lambda p: float(p.param("system.packing_fraction")))
     if free:
         p = free[0]
-        phi = float(p.param("system.packing_fraction"))
-        check("free D_t: D_t,long/D_0 = 1 - 2 phi (dilute limit)", p, "D_t_long_over_D0", 1.0 - 2.0 * phi)
+        check("free D_t: D_t,long/D_0 = 1 - 2 phi (dilute limit)", p, "D_t_long_over_D0",
+              p.state_point("D_t_long_over_D0_dilute_limit"))
         if p.param("dynamics.rule") == "smooth" and math.isfinite(float(p.param("dynamics.dt_r"))):
             check("free D_r: D_r/D_r,0 = 1 (smooth: exact)", p, "D_r_over_Dr0", 1.0)
     for p in points.get("smooth_phi_series", []):
         phi = float(p.param("system.packing_fraction"))
         if phi <= 0.45:
-            cs = float(np.interp(phi, eos["packing_fraction"], eos["Z_carnahan_starling"]))
+            cs = p.state_point("Z_carnahan_starling")
             check(f"Z at phi = {phi:g} against Carnahan-Starling", p, "compressibility_factor", cs,
-                  allowance=0.003 * cs, k=3.0)
+                  allowance=p.state_point("Z_carnahan_starling_relative_accuracy") * cs, k=3.0)
 
     header = ["check", "study", "point", "measured", "standard_error", "expected", "tolerance", "result"]
     out = smk.output[0]
