@@ -26,7 +26,7 @@ for col, (study, title) in enumerate(studies):
             keep = t > 0
             if kind == "energies":
                 line = a.plot(t[keep], e["translational"][keep], "-", label=rf"$\mu$ = {mu:g}: $E_{{tr}}$")[0]
-                a.plot(t[keep], e["rotational"][keep], "--", color=line.get_color(), label=rf"$E_{{rot}}$")
+                a.plot(t[keep], e["rotational"][keep], "--", color=line.get_color(), label=r"$E_{rot}$")
             else:
                 line = a.plot(t[keep], e["rotational"][keep] / e["translational"][keep], "-", label=rf"$\mu$ = {mu:g}")[0]
             th = p.theory("cooling")
@@ -71,7 +71,8 @@ for col, (study, title) in enumerate(studies):
     a.legend(fontsize=6, ncol=2)
 if kind in ("energies", "ratio"):
     F.cite("dotted/dash-dotted: homogeneous cooling of the configured rule in the molecular-chaos approximation "
-           "(Enskog rate with the Carnahan-Starling contact value, Maxwellian velocities and spins; docs/physics.md sec. 7; "
+           "(Enskog rate with the Carnahan-Starling contact value, Maxwellian velocities and spins, from the mean T_tr and T_rot "
+           "of the start states; docs/physics.md sec. 7; "
            "edbd-theory --curve cooling)")
 else:
     F.cite("dotted: free Newtonian sphere at the initial temperature, ballistic 3 (kT/m) t^2 and f_2(t) (docs/physics.md sec. 7)")
