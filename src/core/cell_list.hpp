@@ -1,7 +1,8 @@
 #pragma once
 // Cell list over the periodic box: cubic cells of side >= the largest search distance, so that
-// every pair closer than that sits in neighbouring cells. Doubly linked lists per cell; the cell
-// of a particle is state (never re-derived from a rounded position).
+// every pair closer than that sits in neighbouring cells. A singly linked list per cell, sorted by
+// particle id (cells hold a few particles, so removal finds the predecessor by a short walk); the
+// cell of a particle is state (never re-derived from a rounded position).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -34,7 +35,6 @@ class CellList {
     side_ = box.edge / n;
     head_.assign(static_cast<std::size_t>(n) * n * n, empty);
     next_.assign(n_particles, empty);
-    prev_.assign(n_particles, empty);
     cell_.assign(n_particles, 0);
   }
 
@@ -66,17 +66,14 @@ class CellList {
     const auto id = static_cast<int32_t>(i);
     int32_t before = empty, after = head_[c];
     while (after != empty && after < id) before = after, after = next_[after];
-    prev_[i] = before;
     next_[i] = after;
-    if (before != empty) next_[before] = id; else head_[c] = id;
-    if (after != empty) prev_[after] = id;
+    (before != empty ? next_[before] : head_[c]) = id;
   }
   void remove(uint32_t i) {
-    if (prev_[i] != empty)
-      next_[prev_[i]] = next_[i];
-    else
-      head_[cell_[i]] = next_[i];
-    if (next_[i] != empty) prev_[next_[i]] = prev_[i];
+    const auto id = static_cast<int32_t>(i);
+    int32_t* link = &head_[cell_[i]];
+    while (*link != id) link = &next_[*link];
+    *link = next_[i];
   }
   void move(uint32_t i, uint32_t c) { remove(i), insert(i, c); }
 
@@ -109,7 +106,7 @@ class CellList {
 
   std::size_t memory_bytes() const {
     return head_.capacity() * sizeof(int32_t) + next_.capacity() * sizeof(int32_t) +
-           prev_.capacity() * sizeof(int32_t) + cell_.capacity() * sizeof(uint32_t);
+           cell_.capacity() * sizeof(uint32_t);
   }
 
  private:
@@ -129,7 +126,6 @@ class CellList {
   double side_ = 0.0;
   std::vector<int32_t> head_;   // first particle of each cell
   std::vector<int32_t> next_;   // next particle in the same cell
-  std::vector<int32_t> prev_;   // previous particle in the same cell
   std::vector<uint32_t> cell_;  // cell of each particle
 };
 

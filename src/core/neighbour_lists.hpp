@@ -1,6 +1,8 @@
 #pragma once
-// Symmetric near-neighbour lists with a fixed capacity per particle (grown on demand), stored
-// flat: particle i's neighbours are ids_[i * capacity, i * capacity + count_[i]).
+// Symmetric near-neighbour lists with a fixed capacity per particle, stored flat: particle i's
+// neighbours are ids_[i * capacity, i * capacity + count_[i]). The capacity is the longest list
+// so far plus a little: it grows in steps of two (a list rarely outgrows it, and every list pays
+// for the longest one).
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -9,6 +11,7 @@ namespace edbd {
 
 class NeighbourLists {
  public:
+  NeighbourLists() = default;
   NeighbourLists(std::size_t n_particles, uint32_t capacity)
       : capacity_(capacity), ids_(n_particles * capacity), count_(n_particles, 0) {}
 
@@ -48,7 +51,7 @@ class NeighbourLists {
     if (p != last) *p = *(last - 1), --count_[i];
   }
   void grow() {
-    const uint32_t wider = capacity_ + capacity_ / 2 + 4;
+    const uint32_t wider = capacity_ + 2;
     std::vector<uint32_t> ids(count_.size() * wider);
     for (std::size_t i = 0; i < count_.size(); ++i)
       std::copy_n(ids_.data() + i * capacity_, count_[i], ids.data() + i * wider);
@@ -56,7 +59,7 @@ class NeighbourLists {
     capacity_ = wider;
   }
 
-  uint32_t capacity_;
+  uint32_t capacity_ = 0;
   std::vector<uint32_t> ids_;
   std::vector<uint16_t> count_;
 };

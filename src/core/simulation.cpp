@@ -27,6 +27,9 @@ void check_options(const SimulationOptions& o) {
 
 double max_contact_distance(const ParticleState& s) { return 2.0 * s.max_radius(); }
 
+// Neighbours a list holds before the lists first grow (a dense liquid has about 12).
+constexpr uint32_t initial_list_capacity = 16;
+
 // Skin of the near-neighbour lists: skin_fraction contact distances, widened in dilute systems
 // so that a list holds about 8 particles (lists are then rebuilt rarely), and narrowed where
 // the box is too small for the cell list of the list centres (4 cells of contact + skin).
@@ -52,7 +55,6 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
       options_(std::move(options)),
       skin_(choose_neighbour_skin(particles, box_, options_.neighbour_skin)),
       cells_(box_, max_contact_distance(particles) + skin_, particles.size()),
-      neighbours_(particles.size(), 16),
       calendar_(&event_time_) {
   particles.check_consistent();
   check_options(options_);
@@ -63,6 +65,7 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
   for (double t : particles.local_time)
     if (t != now_) throw std::invalid_argument("all particles must start at the same time");
   take_particles(std::move(particles));
+  neighbours_ = NeighbourLists(n, initial_list_capacity);
   orientation_reference_ = now_;
   initialise_flags();
   list_centre_.resize(n);
@@ -105,10 +108,11 @@ void Simulation::take_particles(ParticleState&& s) {
   kin_.resize(n);
   for (std::size_t i = 0; i < n; ++i) kin_[i] = {s.position[i], s.local_time[i], s.velocity[i], s.radius[i]};
   image_ = std::move(s.image);
-  mass_ = std::move(s.mass);
+  mass_ = ParticleProperty(std::move(s.mass));
   inertia_ = std::move(s.inertia);
   spin_ = std::move(s.spin);
   orientation_ = std::move(s.orientation);
+  s = ParticleState{};  // its copies are not needed any more: free them before the lists grow
 }
 
 ParticleState Simulation::lazy_state() const {
@@ -121,7 +125,7 @@ ParticleState Simulation::lazy_state() const {
     s.local_time[i] = kin_[i].local_time;
     s.radius[i] = kin_[i].radius;
   }
-  s.image = image_, s.mass = mass_, s.inertia = inertia_, s.spin = spin_, s.orientation = orientation_;
+  s.image = image_, s.mass = mass_.per_particle(), s.inertia = inertia_, s.spin = spin_, s.orientation = orientation_;
   return s;
 }
 
@@ -163,7 +167,6 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
       options_(std::move(options)),
       skin_(e.skin),
       cells_(box_, max_contact_distance(e.particles) + skin_, e.particles.size()),
-      neighbours_(e.particles.size(), 16),
       calendar_(&event_time_) {
   e.particles.check_consistent();
   check_options(options_);
@@ -183,6 +186,7 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
   if (std::isfinite(options_.translational_redraw_interval) != std::isfinite(e.horizon))
     bad("Brownian horizon does not match dt_t of the options");
   take_particles(std::move(e.particles));
+  neighbours_ = NeighbourLists(n, initial_list_capacity);
   now_ = e.time;
   horizon_ = e.horizon;
   next_redraw_index_ = e.next_redraw_index;
@@ -602,7 +606,7 @@ double Simulation::min_separation_ratio() const {
 
 std::size_t Simulation::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(redraw_normals_) + bytes(kin_) + bytes(image_) + bytes(mass_) + bytes(inertia_) + bytes(spin_) +
+  return bytes(redraw_normals_) + bytes(kin_) + bytes(image_) + mass_.memory_bytes() + bytes(inertia_) + bytes(spin_) +
          bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) +
          neighbours_.memory_bytes() + bytes(event_time_) + bytes(event_partner_) +
          bytes(partner_count_) + bytes(collision_count_) + bytes(last_collision_) +

@@ -32,6 +32,7 @@
 #include "core/contact_kernel.hpp"
 #include "core/event_calendar.hpp"
 #include "core/neighbour_lists.hpp"
+#include "core/particle_property.hpp"
 #include "core/particles.hpp"
 
 namespace edbd {
@@ -159,7 +160,8 @@ class Simulation {
   // Particle data: the hot record (contact_kernel.hpp) and, apart, what events rarely read.
   std::vector<Kinematics> kin_;
   std::vector<std::array<int32_t, 3>> image_;  // box crossings, for unwrapped positions
-  std::vector<double> mass_, inertia_;
+  ParticleProperty mass_;                     // one value where all masses are equal
+  std::vector<double> inertia_;               // per particle: the spin sweep loads it in lanes
   std::vector<Vec3> spin_;                    // at local time
   std::vector<Quat> orientation_;             // at local time (or orientation_reference_)
   Box box_;
