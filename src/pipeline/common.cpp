@@ -40,7 +40,7 @@ struct MemoryUse {
   std::string_view program;
   double bytes_per_particle;
 };
-constexpr MemoryUse memory_use[] = {{"edbd-init", 200}, {"edbd-equilibrate", 850}, {"edbd-produce", 700}};
+constexpr MemoryUse memory_use[] = {{"edbd-init", 200}, {"edbd-equilibrate", 800}, {"edbd-produce", 700}};
 constexpr double base_bytes = 64.0 * (1 << 20);
 
 // The first number of a file such as /sys/fs/cgroup/memory.max ("max" or missing: 0).
