@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "core/prediction.hpp"
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #endif
@@ -69,6 +71,21 @@ EarliestContact earliest_contact_sse2(const Kinematics* kin, const uint32_t* ids
   return best;
 }
 
+// Appends the candidates first + l, l < n, with times t[l] below the deadline to hit/tau[m..].
+[[gnu::always_inline]] inline uint32_t keep_before(const double* t, uint32_t first, uint32_t n, double deadline,
+                                                   uint32_t* hit, double* tau, uint32_t m) {
+  for (uint32_t l = 0; l < n; ++l)
+    if (t[l] < deadline) hit[m] = first + l, tau[m++] = t[l];
+  return m;
+}
+
+uint32_t contacts_before_at_now_sse2(const Kinematics* kin, const uint32_t* ids, uint32_t count,
+                                     const ContactProbe& p, double deadline, uint32_t* hit, double* tau) {
+  double all[contact_batch];
+  contact_times_body<true>(kin, ids, count, p, all);
+  return keep_before(all, 0, count, deadline, hit, tau, 0);
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #define EDBD_HAVE_AVX2_VARIANT 1
 #define EDBD_AVX2 __attribute__((target("avx2"), always_inline)) inline
@@ -89,14 +106,17 @@ EDBD_AVX2 void transpose_avx2(const __m256d (&r)[4], __m256d& c0, __m256d& c1, _
   c1 = _mm256_permute2f128_pd(t1, t3, 0x20), c3 = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
-// Contact times of four candidates q[0..3]: their records are loaded whole (two 32-byte halves
-// each) and transposed into (x0..x3), (y0..y3), ...; then the operations of
-// contact_times_body, in its order, on four lanes.
+// The pair quadratic of four candidates q[0..3] (predict_collision's b = dr.dv, c = |dr|^2 -
+// sigma^2, and |dv|^2, one per lane): their records are loaded whole (two 32-byte halves each)
+// and transposed into (x0..x3), (y0..y3), ...; then the operations of contact_times_body, in its
+// order, on four lanes.
+struct QuadraticBlock {
+  __m256d b, c, speed2;
+};
 template <bool all_at_now>
-EDBD_AVX2 __m256d contact_block_avx2(const Kinematics* const (&q)[4], const ContactProbe& p) {
+EDBD_AVX2 QuadraticBlock quadratic_block_avx2(const Kinematics* const (&q)[4], const ContactProbe& p) {
   const __m256d edge = _mm256_set1_pd(p.box_edge), half = _mm256_set1_pd(0.5 * p.box_edge);
   const __m256d minus_half = _mm256_set1_pd(-(0.5 * p.box_edge));
-  const __m256d zero = _mm256_setzero_pd(), inf = _mm256_set1_pd(infinity);
   __m256d lo[4], hi[4];
   for (int l = 0; l < 4; ++l) {
     lo[l] = _mm256_load_pd(&q[l]->position.x());  // x, y, z, local time
@@ -118,14 +138,30 @@ EDBD_AVX2 __m256d contact_block_avx2(const Kinematics* const (&q)[4], const Cont
   const __m256d uy = _mm256_sub_pd(_mm256_set1_pd(p.velocity.y()), vy);
   const __m256d uz = _mm256_sub_pd(_mm256_set1_pd(p.velocity.z()), vz);
   const __m256d sigma = _mm256_add_pd(_mm256_set1_pd(p.radius), a);
-  const __m256d b = dot_avx2(dx, dy, dz, ux, uy, uz);
-  const __m256d c = _mm256_sub_pd(dot_avx2(dx, dy, dz, dx, dy, dz), _mm256_mul_pd(sigma, sigma));
-  const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(dot_avx2(ux, uy, uz, ux, uy, uz), c));
+  return {dot_avx2(dx, dy, dz, ux, uy, uz),
+          _mm256_sub_pd(dot_avx2(dx, dy, dz, dx, dy, dz), _mm256_mul_pd(sigma, sigma)),
+          dot_avx2(ux, uy, uz, ux, uy, uz)};
+}
+
+// predict_collision's time from the quadratic, lane by lane.
+EDBD_AVX2 __m256d contact_times_avx2(const QuadraticBlock& g) {
+  const __m256d zero = _mm256_setzero_pd(), inf = _mm256_set1_pd(infinity);
+  const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(g.b, g.b), _mm256_mul_pd(g.speed2, g.c));
   const __m256d negative = _mm256_cmp_pd(disc, zero, _CMP_LT_OQ);
-  const __m256d root = _mm256_div_pd(c, _mm256_sub_pd(_mm256_sqrt_pd(_mm256_blendv_pd(disc, zero, negative)), b));
+  const __m256d root = _mm256_div_pd(g.c, _mm256_sub_pd(_mm256_sqrt_pd(_mm256_blendv_pd(disc, zero, negative)), g.b));
   __m256d tk = _mm256_blendv_pd(root, inf, negative);
-  tk = _mm256_blendv_pd(tk, zero, _mm256_cmp_pd(c, zero, _CMP_LE_OQ));
-  return _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(b, zero, _CMP_GE_OQ));
+  tk = _mm256_blendv_pd(tk, zero, _mm256_cmp_pd(g.c, zero, _CMP_LE_OQ));
+  return _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(g.b, zero, _CMP_GE_OQ));
+}
+
+// cannot_touch_before (prediction.hpp) in every lane, with the same operations.
+EDBD_AVX2 bool none_can_touch_avx2(const QuadraticBlock& g, __m256d reach) {
+  const __m256d closing = _mm256_sub_pd(_mm256_setzero_pd(), g.b);
+  const __m256d in_range = _mm256_and_pd(_mm256_cmp_pd(closing, _mm256_set1_pd(0x1p-500), _CMP_GE_OQ),
+                                         _mm256_cmp_pd(closing, _mm256_set1_pd(0x1p500), _CMP_LE_OQ));
+  const __m256d far = _mm256_cmp_pd(g.c, _mm256_mul_pd(_mm256_add_pd(closing, closing), reach), _CMP_GT_OQ);
+  const __m256d receding = _mm256_cmp_pd(g.b, _mm256_setzero_pd(), _CMP_GE_OQ);
+  return _mm256_movemask_pd(_mm256_or_pd(receding, _mm256_and_pd(in_range, far))) == 0xF;
 }
 
 // Candidates k .. k+3; past the end, candidate ids[0] fills the lanes (results unused).
@@ -141,7 +177,7 @@ __attribute__((target("avx2"))) void contact_times_at_now_avx2(const Kinematics*
     const Kinematics* q[4];
     block_records(kin, ids, count, k, q);
     alignas(32) double out[4];
-    _mm256_store_pd(out, contact_block_avx2<true>(q, p));
+    _mm256_store_pd(out, contact_times_avx2(quadratic_block_avx2<true>(q, p)));
     for (uint32_t l = 0; l < 4 && k + l < count; ++l) tau[k + l] = out[l];
   }
 }
@@ -154,11 +190,13 @@ __attribute__((target("avx2"))) EarliestContact earliest_contact_avx2(const Kine
   __m256d best = _mm256_set1_pd(deadline), index = _mm256_set1_pd(static_cast<double>(count));
   __m256d lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
   const __m256d four = _mm256_set1_pd(4.0), end = _mm256_set1_pd(static_cast<double>(count));
-  const __m256d inf = _mm256_set1_pd(infinity);
+  const __m256d inf = _mm256_set1_pd(infinity), reach = _mm256_set1_pd(rejection_reach(deadline));
   for (uint32_t k = 0; k < count; k += 4, lane = _mm256_add_pd(lane, four)) {
     const Kinematics* q[4];
     block_records(kin, ids, count, k, q);
-    __m256d tk = contact_block_avx2<false>(q, p);
+    const QuadraticBlock g = quadratic_block_avx2<false>(q, p);
+    if (none_can_touch_avx2(g, reach)) continue;  // no lane comes before the deadline
+    __m256d tk = contact_times_avx2(g);
     tk = _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(lane, end, _CMP_GE_OQ));  // past the end
     const __m256d earlier = _mm256_cmp_pd(tk, best, _CMP_LT_OQ);
     best = _mm256_blendv_pd(best, tk, earlier);
@@ -172,11 +210,30 @@ __attribute__((target("avx2"))) EarliestContact earliest_contact_avx2(const Kine
     if (b[l] < e.tau || (b[l] == e.tau && static_cast<uint32_t>(x[l]) < e.index)) e = {b[l], static_cast<uint32_t>(x[l])};
   return e;
 }
+
+__attribute__((target("avx2"))) uint32_t contacts_before_at_now_avx2(const Kinematics* kin, const uint32_t* ids,
+                                                                     uint32_t count, const ContactProbe& p,
+                                                                     double deadline, uint32_t* hit, double* tau) {
+  const __m256d reach = _mm256_set1_pd(rejection_reach(deadline));
+  uint32_t m = 0;
+  for (uint32_t k = 0; k < count; k += 4) {
+    const Kinematics* q[4];
+    block_records(kin, ids, count, k, q);
+    const QuadraticBlock g = quadratic_block_avx2<true>(q, p);
+    if (none_can_touch_avx2(g, reach)) continue;
+    alignas(32) double out[4];
+    _mm256_store_pd(out, contact_times_avx2(g));
+    m = keep_before(out, k, count - k < 4 ? count - k : 4, deadline, hit, tau, m);
+  }
+  return m;
+}
 #endif
 
-const ContactKernels sse2_kernels{"sse2", contact_times_at_now_sse2, earliest_contact_sse2};
+const ContactKernels sse2_kernels{"sse2", contact_times_at_now_sse2, earliest_contact_sse2,
+                                  contacts_before_at_now_sse2};
 #ifdef EDBD_HAVE_AVX2_VARIANT
-const ContactKernels avx2_kernels{"avx2", contact_times_at_now_avx2, earliest_contact_avx2};
+const ContactKernels avx2_kernels{"avx2", contact_times_at_now_avx2, earliest_contact_avx2,
+                                  contacts_before_at_now_avx2};
 #endif
 
 }  // namespace

@@ -50,10 +50,19 @@ struct EarliestContact {
 using EarliestContactKernel = EarliestContact (*)(const Kinematics* kin, const uint32_t* ids,
                                                   uint32_t count, const ContactProbe& probe,
                                                   double deadline);
+// contacts_before_at_now: the candidates (all at probe.now, count <= contact_batch) whose
+// contact time tau[k] is below `deadline`, compacted in list order: hit[m] = k and tau[m] for m
+// below the returned number. Blocks of candidates that cannot touch before the deadline
+// (cannot_touch_before, prediction.hpp) skip the square root and division; the times given
+// are those of contact_times.
+using ContactsBeforeKernel = uint32_t (*)(const Kinematics* kin, const uint32_t* ids, uint32_t count,
+                                          const ContactProbe& probe, double deadline, uint32_t* hit,
+                                          double* tau);
 struct ContactKernels {
   const char* name;
   ContactTimesKernel times_at_now;                // all candidates at probe.now
   EarliestContactKernel earliest_after_free_flight;
+  ContactsBeforeKernel contacts_before_at_now;
 };
 // The variant chosen for this CPU.
 const ContactKernels& contact_kernels();

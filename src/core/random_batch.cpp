@@ -51,14 +51,24 @@ EDBD_AVX2 void philox8(__m256i& c0, __m256i& c1, __m256i& c2, __m256i& c3, uint6
   }
 }
 
+// The layer records (kmax, w) of words l and l + 2, in the low and high 128-bit halves.
+EDBD_AVX2 __m256i layer_pair(const uint64_t (&word)[4], int l) {
+  const auto record = [](uint64_t u) {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(&ziggurat_tables.layer[u & 0xFF]));
+  };
+  return _mm256_inserti128_si256(_mm256_castsi128_si256(record(word[l])), record(word[l + 2]), 1);
+}
+
 // The fast path of RandomStream::normal() on four 64-bit words at once: x where accepted (k <
 // kmax of the word's layer), the lanes' acceptance in `accepted` (all ones). k < 2^53 becomes a
-// double exactly, as static_cast<double>(int64_t) does, by two exact 32-bit halves.
+// double exactly, as static_cast<double>(int64_t) does, by two exact 32-bit halves. The layers
+// are loaded as four 16-byte records (faster than two gathers, notably on AMD cores).
 EDBD_AVX2 __m256d ziggurat_fast4(__m256i u, __m256i& accepted) {
-  const auto* layers = reinterpret_cast<const long long*>(ziggurat_tables.layer.data());
-  const __m256i index = _mm256_slli_epi64(_mm256_and_si256(u, _mm256_set1_epi64x(0xFF)), 1);
-  const __m256i kmax = _mm256_i64gather_epi64(layers, index, 8);
-  const __m256d w = _mm256_castsi256_pd(_mm256_i64gather_epi64(layers + 1, index, 8));
+  alignas(32) uint64_t word[4];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(word), u);
+  const __m256i even = layer_pair(word, 0), odd = layer_pair(word, 1);  // words 0, 2 and 1, 3
+  const __m256i kmax = _mm256_unpacklo_epi64(even, odd);
+  const __m256d w = _mm256_castsi256_pd(_mm256_unpackhi_epi64(even, odd));
   const __m256i k = _mm256_srli_epi64(u, 11);
   accepted = _mm256_cmpgt_epi64(kmax, k);  // both below 2^63
   const __m256i magic = _mm256_set1_epi64x(0x4330000000000000);  // 2^52

@@ -33,18 +33,28 @@ void rotate_free(Quat& q, const Vec3& w, double dt) {
 
 namespace {
 
-// One particle, exactly as Simulation::advance(i, time) does it at the redraw time.
+// Whether particle i is swept: with a redraw, the redraw is its next one; without, it has had
+// every redraw up to `index` (no redraw falls between its local time and the sweep's time).
+template <bool redraw>
+bool swept(const SpinRedrawSweep& s, uint32_t i) {
+  return s.epoch == nullptr || s.epoch[i] + (redraw ? 1 : 0) == s.index;
+}
+
+// One particle, exactly as Simulation::advance(i, time) does it.
+template <bool redraw>
 void sweep_one(const SpinRedrawSweep& s, uint32_t i) {
-  if (s.epoch[i] + 1 != s.index) return;
+  if (!swept<redraw>(s, i)) return;
   Kinematics& k = s.kin[i];
   const double from = k.local_time;
   if (from != s.time) {
     k.position += k.velocity * (s.time - from);
     rotate_free(s.orientation[i], s.spin[i], s.time - from);
   }
-  const double width = std::sqrt(s.kT / s.inertia[i]);
-  for (int c = 0; c < 3; ++c) s.spin[i][c] = width * s.normals[3 * i + c];
-  s.epoch[i] = s.index;
+  if constexpr (redraw) {
+    const double width = std::sqrt(s.kT / s.inertia[i]);
+    for (int c = 0; c < 3; ++c) s.spin[i][c] = width * s.normals[3 * i + c];
+    s.epoch[i] = s.index;
+  }
   k.local_time = s.time;
 }
 
@@ -63,9 +73,10 @@ EDBD_AVX2 __m256d mul(__m256d a, __m256d b) { return _mm256_mul_pd(a, b); }
 EDBD_AVX2 __m256d div(__m256d a, __m256d b) { return _mm256_div_pd(a, b); }
 EDBD_AVX2 __m256d broadcast(double x) { return _mm256_set1_pd(x); }
 
-// Four particles i0 .. i0 + 3 that all need the redraw: sweep_one's operations on four lanes
+// Four particles i0 .. i0 + 3 that are all swept: sweep_one's operations on four lanes
 // (rotate_free's Taylor branch and Eigen's quaternion product, operand for operand). Returns
 // the lanes left to sweep_one: rotation angle too large for the series, or no time elapsed.
+template <bool redraw>
 __attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, uint32_t i0) {
   Kinematics* k = s.kin + i0;
   __m256d px = _mm256_load_pd(&k[0].position.x()), py = _mm256_load_pd(&k[1].position.x());
@@ -112,49 +123,57 @@ __attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, ui
   rz = _mm256_blendv_pd(rz, bz, still), rw = _mm256_blendv_pd(rw, bw, still);
   const unsigned left = static_cast<unsigned>(_mm256_movemask_pd(scalar));
 
-  const __m256d inertia = _mm256_loadu_pd(s.inertia + i0);
-  const __m256d width = _mm256_sqrt_pd(div(broadcast(s.kT), inertia));
   transpose4(px, py, pz, t = time);
   transpose4(rx, ry, rz, rw);
   alignas(32) double wd[4];
-  _mm256_store_pd(wd, width);
+  if constexpr (redraw) _mm256_store_pd(wd, _mm256_sqrt_pd(div(broadcast(s.kT), _mm256_loadu_pd(s.inertia + i0))));
   const double* z = s.normals + 3 * std::size_t{i0};
   const __m256d rows[4] = {px, py, pz, t}, quats[4] = {rx, ry, rz, rw};
   for (unsigned l = 0; l < 4; ++l) {
     if (left >> l & 1u) continue;
     _mm256_store_pd(&k[l].position.x(), rows[l]);
     _mm256_storeu_pd(q[l].coeffs().data(), quats[l]);
-    for (int c = 0; c < 3; ++c) s.spin[i0 + l][c] = wd[l] * z[3 * l + c];
-    s.epoch[i0 + l] = s.index;
+    if constexpr (redraw) {
+      for (int c = 0; c < 3; ++c) s.spin[i0 + l][c] = wd[l] * z[3 * l + c];
+      s.epoch[i0 + l] = s.index;
+    }
   }
   return left;
 }
 
+template <bool redraw>
 __attribute__((target("avx2"))) void sweep_avx2(const SpinRedrawSweep& s, uint32_t n) {
   uint32_t i = 0;
   for (; i + 4 <= n; i += 4) {
     bool all = true;
-    for (uint32_t l = 0; l < 4; ++l) all = all && s.epoch[i + l] + 1 == s.index;
-    const unsigned left = all ? sweep_four(s, i) : 0xFu;
+    for (uint32_t l = 0; l < 4; ++l) all = all && swept<redraw>(s, i + l);
+    const unsigned left = all ? sweep_four<redraw>(s, i) : 0xFu;
     for (unsigned l = 0; l < 4; ++l)
-      if (left >> l & 1u) sweep_one(s, i + l);
+      if (left >> l & 1u) sweep_one<redraw>(s, i + l);
   }
-  for (; i < n; ++i) sweep_one(s, i);
+  for (; i < n; ++i) sweep_one<redraw>(s, i);
 }
 #endif
+
+template <bool redraw>
+void sweep_scalar(const SpinRedrawSweep& s, uint32_t n) {
+  for (uint32_t i = 0; i < n; ++i) sweep_one<redraw>(s, i);
+}
+
+template <bool redraw>
+void sweep(const SpinRedrawSweep& s, uint32_t n) {
+#ifdef EDBD_HAVE_AVX2_VARIANT
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return sweep_avx2<redraw>(s, n);
+#endif
+  sweep_scalar<redraw>(s, n);
+}
 
 }  // namespace
 
-void sweep_spin_redraw_scalar(const SpinRedrawSweep& s, uint32_t n) {
-  for (uint32_t i = 0; i < n; ++i) sweep_one(s, i);
-}
-
-void sweep_spin_redraw(const SpinRedrawSweep& s, uint32_t n) {
-#ifdef EDBD_HAVE_AVX2_VARIANT
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) return sweep_avx2(s, n);
-#endif
-  sweep_spin_redraw_scalar(s, n);
-}
+void sweep_spin_redraw(const SpinRedrawSweep& s, uint32_t n) { sweep<true>(s, n); }
+void sweep_spin_redraw_scalar(const SpinRedrawSweep& s, uint32_t n) { sweep_scalar<true>(s, n); }
+void sweep_free_motion(const SpinRedrawSweep& s, uint32_t n) { sweep<false>(s, n); }
+void sweep_free_motion_scalar(const SpinRedrawSweep& s, uint32_t n) { sweep_scalar<false>(s, n); }
 
 }  // namespace edbd

@@ -338,14 +338,18 @@ void Simulation::predict_all() {
   // Bulk re-prediction with every particle at now_: each listed pair is predicted once and
   // updates both partners (half the work of N separate predict() calls).
   const uint32_t n = static_cast<uint32_t>(size());
+  double latest = 0.0;  // no contact at or after the latest event time can become an event
   for (uint32_t i = 0; i < n; ++i) {
     advance(i, now_);
     event_time_[i] = list_exit_time(i);  // relative to now_ until the end
     event_partner_[i] = n;
     if (!(now_ + event_time_[i] < horizon_)) event_time_[i] = horizon_ - now_, event_partner_[i] = no_event;
+    latest = std::max(latest, event_time_[i]);
   }
   counters_.predictions += n;
-  uint32_t later[contact_batch];
+  // The kernel returns only the contacts before `latest` (about the horizon), in list order.
+  const ContactsBeforeKernel contacts_before = contact_kernels().contacts_before_at_now;
+  uint32_t later[contact_batch], hit[contact_batch];
   double tau[contact_batch];
   for (uint32_t i = 0; i < n; ++i) {
     const ContactProbe probe{kin_[i].position, kin_[i].velocity, kin_[i].radius, now_, box_.edge};
@@ -353,12 +357,11 @@ void Simulation::predict_all() {
     const uint32_t* const end = neighbours_.end(i);
     while (p != end) {
       uint32_t m = 0;
-      for (; p != end && m < contact_batch; ++p)
-        if (*p > i) later[m++] = *p;
-      contact_kernels().times_at_now(kin_.data(), later, m, probe, tau);
+      for (; p != end && m < contact_batch; ++p) later[m] = *p, m += *p > i;
+      const uint32_t hits = contacts_before(kin_.data(), later, m, probe, latest, hit, tau);
       counters_.pair_checks += m;
-      for (uint32_t k = 0; k < m; ++k) {
-        const uint32_t j = later[k];
+      for (uint32_t k = 0; k < hits; ++k) {
+        const uint32_t j = later[hit[k]];
         if (tau[k] < event_time_[i]) event_time_[i] = tau[k], event_partner_[i] = j;
         if (tau[k] < event_time_[j]) event_time_[j] = tau[k], event_partner_[j] = i;
       }
@@ -443,7 +446,13 @@ void Simulation::translational_redraw() {
   // physics.md sec. 4: at t_k every velocity component is redrawn from N(0, kT/m_i).
   const uint64_t index = next_redraw_index_++;
   const auto n = static_cast<uint32_t>(size());
-  for (uint32_t i = 0; i < n; ++i) advance(i, now_);
+  if (spins_change_) {  // free flight and rotation in vector lanes (no rotational redraw is due)
+    const bool bath = !spin_epoch_.empty();
+    sweep_free_motion({kin_.data(), orientation_.data(), spin_.data(), bath ? spin_epoch_.data() : nullptr,
+                       inertia_.data(), nullptr, options_.kT, now_, next_spin_redraw_ - 1},
+                      n);
+  }
+  for (uint32_t i = 0; i < n; ++i) advance(i, now_);  // the rest (positions only, or lagging)
   redraw_normals_.resize(3 * std::size_t{n});
   normal_triples(options_.seed, make_stream_id(RandomPurpose::translational_redraw, index), 0, n,
                  redraw_normals_.data());

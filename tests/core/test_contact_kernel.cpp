@@ -143,3 +143,40 @@ TEST_CASE("contact kernel: ties go to the first candidate in list order", "[cont
     CHECK(none.tau == 1.0);
   }
 }
+
+TEST_CASE("contact kernel: contacts before a deadline are exactly the scalar predictions below it", "[contact kernel]") {
+  // contacts_before_at_now must return, in list order and bit for bit, every candidate whose
+  // scalar prediction lies before the deadline and no other: its rejection of blocks without a
+  // possible contact may never drop one.
+  int compared = 0, mismatches = 0, kept = 0;
+  for (uint64_t seed = 1; seed <= 600; ++seed) {
+    const uint32_t count = 1 + static_cast<uint32_t>(seed % contact_batch);
+    const Scene s = make_scene(seed, count, true);
+    std::vector<double> times;
+    for (uint32_t j : s.ids) times.push_back(oracle(s, j, true));
+    for (const ContactKernels& v : available_contact_kernels()) {
+      // deadlines at, just above and just below the candidates' times, and none
+      std::vector<double> deadlines{infinity, 0.0, 1e-3, 0.05};
+      for (double t : times)
+        if (std::isfinite(t)) deadlines.insert(deadlines.end(), {t, std::nextafter(t, infinity), std::nextafter(t, 0.0)});
+      for (double deadline : deadlines) {
+        uint32_t hit[contact_batch];
+        double tau[contact_batch];
+        const uint32_t m = v.contacts_before_at_now(s.kin.data(), s.ids.data(), count, s.probe, deadline, hit, tau);
+        uint32_t expected = 0;
+        bool same = true;
+        for (uint32_t k = 0; k < count; ++k) {
+          if (!(times[k] < deadline)) continue;
+          same = same && expected < m && hit[expected] == k && same_bits(tau[expected], times[k]);
+          ++expected;
+        }
+        ++compared;
+        kept += m;
+        if (!same || m != expected) ++mismatches;
+      }
+    }
+  }
+  INFO(compared << " calls, " << kept << " contacts kept");
+  CHECK(mismatches == 0);
+  CHECK(kept > 5000);
+}

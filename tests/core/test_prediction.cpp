@@ -199,3 +199,53 @@ TEST_CASE("prediction: predict_collision_before agrees with predict_collision", 
   }
   CHECK(hits > 1000);
 }
+
+TEST_CASE("prediction: cannot_touch_before never rejects a contact before the deadline", "[prediction]") {
+  // Random pairs over many scales of distance, speed and deadline, and deadlines placed on the
+  // rejection's own bound c/(-2b) and a few ulps either side (where rounding decides): whenever
+  // the rejection fires, the exact root computed in double must not lie before the deadline.
+  // The rejection must also fire for most pairs that are far from contact within the deadline.
+  RandomStream rng(20261221, make_stream_id(RandomPurpose::general, 2), 0);
+  int rejected = 0, far = 0, far_rejected = 0, near_bound = 0;
+  for (int n = 0; n < 300000; ++n) {
+    const double scale = std::ldexp(1.0, static_cast<int>(40 * rng.uniform()) - 20);
+    const double sigma = scale * (0.5 + rng.uniform());
+    Vec3 dir(rng.normal(), rng.normal(), rng.normal());
+    dir.normalize();
+    const double u = rng.uniform();
+    const double gap = u < 0.3 ? sigma * 1e-12 * rng.uniform() : u < 0.6 ? sigma * 1e-4 * rng.uniform() : sigma * rng.uniform();
+    const Vec3 dr = (sigma + gap) * dir;
+    const double speed = std::ldexp(1.0, static_cast<int>(30 * rng.uniform()) - 15);
+    const Vec3 dv = rng.uniform() < 0.5 ? Vec3(-speed * dir + 1e-3 * speed * Vec3(rng.normal(), rng.normal(), rng.normal()))
+                                        : Vec3(speed * Vec3(rng.normal(), rng.normal(), rng.normal()));
+    const double b = dr.dot(dv), c = dr.squaredNorm() - sigma * sigma;
+    const double tau = predict_collision(dr, dv, sigma);
+    double deadlines[8] = {scale / speed * std::ldexp(1.0, static_cast<int>(20 * rng.uniform()) - 10),
+                           tau, std::nextafter(tau, 0.0), std::nextafter(tau, infinity), 0.0, infinity, 0.0, 0.0};
+    if (b < 0.0 && c > 0.0) {
+      const double bound = c / (-2.0 * b);
+      deadlines[6] = bound;
+      deadlines[7] = bound * (1.0 - 4.0 * eps);
+      ++near_bound;
+    }
+    for (double deadline : deadlines) {
+      if (!(deadline >= 0.0)) continue;
+      if (!cannot_touch_before(b, c, rejection_reach(deadline))) continue;
+      ++rejected;
+      if (tau < deadline)
+        FAIL("rejected a contact at " << tau << " before the deadline " << deadline << ": dr = " << dr.transpose()
+                                      << ", dv = " << dv.transpose() << ", sigma = " << sigma);
+    }
+    // Approaching pairs that would need at least twice the deadline to close their gap.
+    const double deadline = deadlines[0];
+    if (b < 0.0 && gap > 2.0 * -b / dr.norm() * deadline * 2.0) {
+      ++far;
+      far_rejected += cannot_touch_before(b, c, rejection_reach(deadline));
+    }
+  }
+  INFO(rejected << " rejections, " << far_rejected << " of " << far << " far pairs, " << near_bound << " at the bound");
+  CHECK(rejected > 100000);
+  CHECK(far > 10000);
+  CHECK(far_rejected == far);
+  CHECK(near_bound > 50000);
+}

@@ -97,3 +97,36 @@ TEST_CASE("rotation sweep: free rotation keeps |q| = 1 and turns by |w| dt", "[r
   CHECK(stepped.angularDistance(once) < 1e-12);
   CHECK(std::abs(once.angularDistance(Quat::Identity()) - w.norm() * 2.0) < 1e-12);
 }
+
+TEST_CASE("rotation sweep: free motion without redraw equals the scalar rule bit for bit", "[rotation sweep]") {
+  // sweep_free_motion (translational redraws): particles whose last redraw is `index`, or all of
+  // them without a bath (null epochs), go to the time by free flight and free rotation; spins and
+  // epochs stay, the others are untouched.
+  const double time = 12.375;
+  const uint64_t index = 4124;  // make() gives most particles this epoch, a few index - 1
+  for (bool bath : {true, false}) {
+    for (uint32_t n : {1u, 3u, 4u, 5u, 64u, 1001u}) {
+      const Particles start = make(n, time, index + 1, n);
+      Particles fast = start, scalar = start, lazy = start;
+      SpinRedrawSweep f = fast.sweep(time, index), s = scalar.sweep(time, index);
+      if (!bath) f.epoch = s.epoch = nullptr;
+      sweep_free_motion(f, n);
+      sweep_free_motion_scalar(s, n);
+      int moved = 0;
+      for (uint32_t i = 0; i < n; ++i) {
+        if (bath && lazy.epoch[i] != index) continue;
+        Kinematics& k = lazy.kin[i];
+        if (k.local_time != time) {
+          ++moved;
+          k.position += k.velocity * (time - k.local_time);
+          rotate_free(lazy.orientation[i], lazy.spin[i], time - k.local_time);
+        }
+        k.local_time = time;
+      }
+      INFO("bath " << bath << ", n = " << n << ", moved " << moved);
+      CHECK(same(fast, scalar));
+      CHECK(same(scalar, lazy));
+      CHECK(moved > 0);
+    }
+  }
+}
