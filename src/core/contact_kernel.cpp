@@ -190,13 +190,11 @@ __attribute__((target("avx2"))) EarliestContact earliest_contact_avx2(const Kine
   __m256d best = _mm256_set1_pd(deadline), index = _mm256_set1_pd(static_cast<double>(count));
   __m256d lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
   const __m256d four = _mm256_set1_pd(4.0), end = _mm256_set1_pd(static_cast<double>(count));
-  const __m256d inf = _mm256_set1_pd(infinity), reach = _mm256_set1_pd(rejection_reach(deadline));
+  const __m256d inf = _mm256_set1_pd(infinity);
   for (uint32_t k = 0; k < count; k += 4, lane = _mm256_add_pd(lane, four)) {
     const Kinematics* q[4];
     block_records(kin, ids, count, k, q);
-    const QuadraticBlock g = quadratic_block_avx2<false>(q, p);
-    if (none_can_touch_avx2(g, reach)) continue;  // no lane comes before the deadline
-    __m256d tk = contact_times_avx2(g);
+    __m256d tk = contact_times_avx2(quadratic_block_avx2<false>(q, p));
     tk = _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(lane, end, _CMP_GE_OQ));  // past the end
     const __m256d earlier = _mm256_cmp_pd(tk, best, _CMP_LT_OQ);
     best = _mm256_blendv_pd(best, tk, earlier);

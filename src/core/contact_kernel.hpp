@@ -52,9 +52,9 @@ using EarliestContactKernel = EarliestContact (*)(const Kinematics* kin, const u
                                                   double deadline);
 // contacts_before_at_now: the candidates (all at probe.now, count <= contact_batch) whose
 // contact time tau[k] is below `deadline`, compacted in list order: hit[m] = k and tau[m] for m
-// below the returned number. Blocks of candidates that cannot touch before the deadline
-// (cannot_touch_before, prediction.hpp) skip the square root and division; the times given
-// are those of contact_times.
+// below the returned number. The AVX2 variant skips the square root and division of blocks of
+// four candidates that cannot touch before the deadline (cannot_touch_before, prediction.hpp);
+// the times given are those of contact_times in every variant.
 using ContactsBeforeKernel = uint32_t (*)(const Kinematics* kin, const uint32_t* ids, uint32_t count,
                                           const ContactProbe& probe, double deadline, uint32_t* hit,
                                           double* tau);
