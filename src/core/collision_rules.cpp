@@ -66,9 +66,10 @@ double max_impulse_angle(const ContactPair& pair) {
   return std::atan(std::sqrt(tangential_mass(pair) / reduced_mass(pair)));
 }
 
-// (3.4) with beta = -1.
+// (3.4) with beta = -1. n.v_c = n.(v_i - v_j) exactly, since the spin term of (3.1) is normal to
+// n; taken without it, so that rounding in (a w) x n cannot make smooth trajectories depend on spins.
 Vec3 collision_impulse(const SmoothRule& rule, const ContactPair& pair) {
-  const double u = pair.normal.dot(contact_velocity(pair));
+  const double u = pair.normal.dot(pair.velocity_i - pair.velocity_j);
   return (-reduced_mass(pair) * (1.0 + rule.normal_restitution) * u) * pair.normal;
 }
 

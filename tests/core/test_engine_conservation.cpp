@@ -115,6 +115,35 @@ TEST_CASE("engine: smooth collisions leave spins bitwise unchanged", "[engine]")
   CHECK(changed == 0);   // ... but the spins should not change at all (fails)
 }
 
+// The converse: smooth spheres' translational motion must not depend on their spins at all, not
+// even by rounding (a trajectory is chaotic: one ulp of a normal impulse changes it completely).
+// Spins scaled by 1.7 and by 0 leave every position and velocity bitwise the same.
+TEST_CASE("engine: smooth trajectories are bitwise independent of the spins", "[engine]") {
+  ParticleState s = smooth_mixture(256);
+  const Box box = place_on_fcc_lattice(s, 0.3, 305);
+  assign_maxwell_boltzmann(s, kT, 306);
+  std::vector<std::vector<Vec3>> positions, velocities;
+  for (const double spin_scale : {1.0, 1.7, 0.0}) {
+    ParticleState start = s;
+    for (auto& w : start.spin) w *= spin_scale;
+    SimulationOptions options;
+    options.kT = kT;
+    Simulation sim(std::move(start), box, options);
+    sim.run_collisions(20000);
+    sim.run_until(sim.time());  // bring every particle to one time
+    positions.emplace_back(), velocities.emplace_back();
+    for (uint32_t i = 0; i < sim.size(); ++i) {
+      positions.back().push_back(sim.unwrapped_position(i));
+      velocities.back().push_back(sim.velocity(i));
+    }
+  }
+  for (std::size_t k = 1; k < positions.size(); ++k) {
+    INFO("spin scale " << (k == 1 ? 1.7 : 0.0));
+    CHECK(positions[k] == positions[0]);
+    CHECK(velocities[k] == velocities[0]);
+  }
+}
+
 namespace {
 
 // Two free particles (too far apart to collide) in a box of edge 10: returns the largest
