@@ -359,19 +359,16 @@ TEST_CASE("cli: phi above random close packing is rejected for disordered starts
 }
 
 TEST_CASE("cli: N incompatible with fcc is rejected with the nearest valid sizes", "[cli]") {
-  CHECK(config_error([] { validate(with({"system.n_particles=1000"})); }) ==
-        "system.n_particles: N = 1000 is not of the form 4 n^3 that init.method = fcc needs "
-        "(nearest: 864 = 4*6^3, 1372 = 4*7^3)");
-  CHECK(config_error([] { validate(with({"system.n_particles=2"})); }) ==
-        "system.n_particles: N = 2 is not of the form 4 n^3 that init.method = fcc needs "
-        "(nearest: 4 = 4*1^3)");
-  // N not divisible by 4: the neighbours still bracket N (they were "4 = 4*1^3" for any such N)
-  CHECK(config_error([] { validate(with({"system.n_particles=1002"})); }) ==
-        "system.n_particles: N = 1002 is not of the form 4 n^3 that init.method = fcc needs "
-        "(nearest: 864 = 4*6^3, 1372 = 4*7^3)");
-  CHECK(config_error([] { validate(with({"system.n_particles=4294967295"})); }) ==
-        "system.n_particles: N = 4294967295 is not of the form 4 n^3 that init.method = fcc needs "
-        "(nearest: 4282396668 = 4*1023^3, 4294967296 = 4*1024^3)");
+  // N not divisible by 4 too: the neighbours bracket N (they were "4 = 4*1^3" for any such N).
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"1000", "864 = 4*6^3, 1372 = 4*7^3"},
+      {"2", "4 = 4*1^3"},
+      {"1002", "864 = 4*6^3, 1372 = 4*7^3"},
+      {"4294967295", "4282396668 = 4*1023^3, 4294967296 = 4*1024^3"}};
+  for (const auto& [n, nearest] : cases)
+    CHECK(config_error([&] { validate(with({("system.n_particles=" + n).c_str()})); }) ==
+          "system.n_particles: N = " + n + " is not of the form 4 n^3 that init.method = fcc needs (nearest: " +
+              nearest + ")");
   for (uint64_t n :
        {4ull, 32ull, 108ull, 256ull, 500ull, 864ull, 1372ull, 4000ull, 4ull * 100 * 100 * 100}) {
     Config c;

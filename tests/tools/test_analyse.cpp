@@ -182,7 +182,7 @@ TEST_CASE("edbd-analyse writes scalars without meaning as NaN with the reason, p
 
 TEST_CASE("edbd-analyse: collision rate and mean free time of a dilute gas match Enskog",
           "[tools][analyse][collisions]") {
-  // Newtonian smooth spheres at phi = 0.05 from random insertion, about 38000 collisions: the
+  // Newtonian smooth spheres at phi = 0.05 from random insertion, about 85000 collisions: the
   // mean free time 1 / Gamma against Enskog with the Carnahan-Starling contact value (exact to
   // about 1 % at this density; the 3 % tolerance is at least 5 of the reported standard errors).
   TempDir work("analyse-collisions");
@@ -190,7 +190,7 @@ TEST_CASE("edbd-analyse: collision rate and mean free time of a dilute gas match
   const double phi = 0.05, radius = 0.7, mass = 2.3, kT = 0.6;
   const auto config = sets({"system.n_particles=500", "system.packing_fraction=0.05", "system.radius=0.7",
                             "system.mass=2.3", "system.kT=0.6", "init.method=random", "dynamics.mode=newtonian",
-                            "dynamics.rule=smooth", "produce.duration=300", "produce.observable_interval=3"});
+                            "dynamics.rule=smooth", "produce.duration=600", "produce.observable_interval=3"});
   REQUIRE(run(init_program, cat(config, {"-q", "--output", init.string()}), dir).status == 0);
   REQUIRE(run(produce_program, cat(config, {"-q", "--input", init.string(), "--output", traj.string()}), dir).status == 0);
   const Result r = run(analyse_program, cat(config, {"-q", "--input", traj.string(), "--output", out.string()}), dir);

@@ -104,7 +104,7 @@ echo "workflow checks: equilibrate.q6_cutoff_sigma reaches all $analyses analyse
 # 5. The cost model against the recorded jobs, and every shell job's estimate in a dry run.
 /usr/bin/python3 workflow/scripts/calibrate_cost.py check workflow/cost_measurements.csv workflow/cost_model.yaml quick \
   || fail "the cost model is off by more than a factor 2 for a recorded job"
-shell_jobs=$(grep -cE '^(rule|localrule) (init|equilibrate|produce|produce_segment|analyse|theory_point|theory_global):' "$out/q6.log" || true)
+shell_jobs=$(grep -cE '^(rule|localrule) (init|equilibrate|produce|produce_segment|analyse|theory_point|theory_cooling|theory_global):' "$out/q6.log" || true)
 estimated=$(grep -c 'edbd workflow: job work {' "$out/q6.log" || true)
 [ "$shell_jobs" -gt 0 ] && [ "$estimated" = "$shell_jobs" ] || fail "$estimated cost estimates for $shell_jobs shell jobs"
 echo "workflow checks: all $shell_jobs shell jobs of the dry run carry a cost estimate: $(/usr/bin/python3 workflow/scripts/calibrate_cost.py estimate "$out/q6.log" | tail -1)"

@@ -242,7 +242,7 @@ def analysis_files(study, name):
 
 
 def point_theory_files(study, name, curves):
-    """The theory curves of a point: edbd-theory at the point's parameters (made by theory_point)."""
+    """The theory curves of a point: edbd-theory at the point's parameters (made by theory_point, the cooling curve by theory_cooling)."""
     return [f"{STUDIES[study]['points'][name]['dir']}/theory/{c}.csv" for c in curves]
 
 

@@ -120,18 +120,20 @@ rule analyse:
         "--output {output.h5}")
 
 
-# Theory curves from the C++ theory library: per point (at its parameters) and global. The
-# cooling curve starts from the mean T_tr and T_rot of the point's start states.
+# Theory curves from the C++ theory library: per point (at its parameters) and global.
+POINT_THEORY = f"{RESULTS}/{{study}}/{{point}}/theory/{{curve}}.csv"
+POINT_THEORY_SHELL = logged("{input.prog} --curve {wildcards.curve} {params.sets} {params.states} --output {output}")
+
+
 rule theory_point:
     input:
         prog=program("theory"),
-        states=lambda wc: equilibrated_states(wc.study, wc.point) if wc.curve == "cooling" else [],
     output:
-        f"{RESULTS}/{{study}}/{{point}}/theory/{{curve}}.csv",
+        POINT_THEORY,
     params:
         work=job_work("theory"),
         sets=stage_sets("theory"),
-        states=lambda wc, input: " ".join(["--input", *input.states]) if input.states else "",
+        states="",
     log:
         f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
     benchmark:
@@ -140,7 +142,36 @@ rule theory_point:
         runtime=cost_runtime("theory"),
         mem_mb=cost_mem_mb("theory"),
     shell:
-        logged("{input.prog} --curve {wildcards.curve} {params.sets} {params.states} --output {output}")
+        POINT_THEORY_SHELL
+
+
+# The cooling curve starts from the mean T_tr and T_rot of the point's start states. A rule of its
+# own: it follows the equilibration, so it must stay out of the cluster profile's "setup" group
+# of theory_point and init (a group both before and after a job outside it can never run).
+ruleorder: theory_cooling > theory_point
+
+
+rule theory_cooling:
+    input:
+        prog=program("theory"),
+        states=lambda wc: equilibrated_states(wc.study, wc.point),
+    output:
+        POINT_THEORY,
+    wildcard_constraints:
+        curve="cooling",
+    params:
+        work=job_work("theory"),
+        sets=stage_sets("theory"),
+        states=lambda wc, input: " ".join(["--input", *input.states]),
+    log:
+        f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{study}}/{{point}}/theory-{{curve}}.tsv",
+    resources:
+        runtime=cost_runtime("theory"),
+        mem_mb=cost_mem_mb("theory"),
+    shell:
+        POINT_THEORY_SHELL
 
 
 rule theory_global:
