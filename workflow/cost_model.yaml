@@ -7,12 +7,13 @@
 # time-stepping Brownian dynamics (dynamics.method brownian-dynamics), pair_steps those times the
 # Verlet-list partners per particle (set by hand from measured BD jobs: N = 256 pseudo hard spheres
 # at phi = 0.1 and 0.45, inverse power law (cutoff 2.5) at phi = 0.2 (N = 108) and 0.5 (N = 500),
-# each within a factor 1.6; refit when such jobs are recorded); frame_particles frames written or read times N (times
+# each within a factor 1.6; `fit` keeps them while no such job is recorded); frame_particles frames written or read times N (times
 # the ensemble for an analysis); structure the structure frames times (N + FFT grid points) (times
 # the ensemble). theory:<curve> entries are single curves, theory all of them. Fitted (least
 # relative error, coefficients >= 0) on the measured jobs of workflow/cost_measurements.csv
 # (one-core seconds = the CPU time of the job's log; wall_s there was measured on 2 cores under
-# a load of about 15) by
+# a load of about 15, except the init jobs: the quick config's 46, recorded on 2026-12-21 for the
+# growth compression at a load of about 4) by
 #   /usr/bin/python3 workflow/scripts/calibrate_cost.py fit workflow/cost_measurements.csv workflow/cost_model.yaml
 # A job's runtime resource is margin x its estimate, at least min_runtime_min (a cluster job also
 # starts a Snakemake that parses the workflow, and a loaded node is slower; SLURM limits have
@@ -42,13 +43,13 @@ jobs:
     calibrated_on: 24
   init:
     seconds:
-      constant: 0.06426
+      constant: 0.0283
       particles: 0.0
-      compression: 0.01096
+      compression: 5.552e-06
     mem_mb:
-      constant: 2.071
+      constant: 2.753
       particles: 0.0
-    calibrated_on: 24
+    calibrated_on: 46
   produce:
     seconds:
       constant: 0.3216

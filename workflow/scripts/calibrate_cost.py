@@ -81,16 +81,18 @@ def read(table):
     return rows
 
 
-def fit_linear(rows, names, target):
-    """Non-negative coefficients of constant + sum c_k x_k minimising the squared relative error."""
+def fit_linear(rows, names, target, previous):
+    """Non-negative coefficients of constant + sum c_k x_k minimising the squared relative error.
+    A feature that is zero in every recorded job cannot be fitted: it keeps its coefficient of
+    `previous` (the model's entry before the fit, where such a coefficient was set by hand)."""
     rows = [r for r in rows if r[target]]
-    a = np.array([[1.0] + [r[n] for n in names] for r in rows])
+    fitted = [n for n in names if any(r[n] for r in rows)]
+    a = np.array([[1.0] + [r[n] for n in fitted] for r in rows])
     y = np.array([r[target] for r in rows])
     scale = a.max(axis=0)
-    scale[scale == 0] = 1
     c, _ = nnls(a / scale / y[:, None], np.ones(len(y)))
-    c = c / scale
-    return {"constant": float(f"{c[0]:.4g}"), **{n: float(f"{v:.4g}") for n, v in zip(names, c[1:])}}
+    c = dict(zip(["constant", *fitted], c / scale))
+    return {n: float(f"{c[n]:.4g}") if n in c else previous.get(n, 0.0) for n in ["constant", *names]}
 
 
 def fit(table, model_path):
@@ -102,9 +104,10 @@ def fit(table, model_path):
     for key in sorted({r["key"] for r in rows} | {r["key"].split(":")[0] for r in rows}):
         stage = key.split(":")[0]
         group = [r for r in rows if r["key"] == key or (key == stage and r["key"].startswith(f"{stage}:"))]
+        before = model["jobs"].get(key, {})
         jobs[key] = {
-            "seconds": fit_linear(group, edbd_cost.SECONDS_FEATURES[stage], "cpu_s"),
-            "mem_mb": fit_linear(group, edbd_cost.MEMORY_FEATURES[stage], "max_rss_mb"),
+            "seconds": fit_linear(group, edbd_cost.SECONDS_FEATURES[stage], "cpu_s", before.get("seconds", {})),
+            "mem_mb": fit_linear(group, edbd_cost.MEMORY_FEATURES[stage], "max_rss_mb", before.get("mem_mb", {})),
             "calibrated_on": len(group),
         }
     model["jobs"] = jobs
