@@ -97,6 +97,12 @@ add_test(NAME "cluster: status command maps every SLURM job state"
          COMMAND /usr/bin/python3 -B -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/cluster -p "test_*.py" -v)
 set_tests_properties("cluster: status command maps every SLURM job state" PROPERTIES TIMEOUT 300)
 
+# The cost model's fit on synthetic jobs of known cost (tests/workflow/test_calibrate_cost.py).
+add_test(NAME "workflow: cost model fit recovers known coefficients, keeps hand-set ones"
+         COMMAND /usr/bin/python3 -B -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/workflow -p "test_*.py" -v)
+set_tests_properties("workflow: cost model fit recovers known coefficients, keeps hand-set ones"
+                     PROPERTIES TIMEOUT 120)
+
 # The Snakemake workflow end to end on config/tiny.yaml with the programs of this build, into a
 # results folder inside the build tree (tests/workflow/run_tiny_workflow.sh says what it checks).
 # Scheduling (CI runs `ctest -j2` on 2 cores): the workflow and cluster tests are the longest, so a
