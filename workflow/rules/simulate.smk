@@ -122,6 +122,8 @@ rule analyse:
 
 # Theory curves from the C++ theory library: per point (at its parameters) and global.
 POINT_THEORY = f"{RESULTS}/{{study}}/{{point}}/theory/{{curve}}.csv"
+POINT_THEORY_LOG = f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log"
+POINT_THEORY_BENCHMARK = f"{RESULTS}/benchmarks/{{study}}/{{point}}/theory-{{curve}}.tsv"
 POINT_THEORY_SHELL = logged("{input.prog} --curve {wildcards.curve} {params.sets} {params.states} --output {output}")
 
 
@@ -135,9 +137,9 @@ rule theory_point:
         sets=stage_sets("theory"),
         states="",
     log:
-        f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
+        POINT_THEORY_LOG,
     benchmark:
-        f"{RESULTS}/benchmarks/{{study}}/{{point}}/theory-{{curve}}.tsv",
+        POINT_THEORY_BENCHMARK,
     resources:
         runtime=cost_runtime("theory"),
         mem_mb=cost_mem_mb("theory"),
@@ -164,9 +166,9 @@ rule theory_cooling:
         sets=stage_sets("theory"),
         states=lambda wc, input: " ".join(["--input", *input.states]),
     log:
-        f"{RESULTS}/logs/{{study}}/{{point}}/theory-{{curve}}.log",
+        POINT_THEORY_LOG,
     benchmark:
-        f"{RESULTS}/benchmarks/{{study}}/{{point}}/theory-{{curve}}.tsv",
+        POINT_THEORY_BENCHMARK,
     resources:
         runtime=cost_runtime("theory"),
         mem_mb=cost_mem_mb("theory"),
