@@ -64,8 +64,9 @@ std::vector<Param> build_registry() {
       real_param("system", &C::system, "packing_fraction", &SystemConfig::packing_fraction,
                  RealRange{0.0, max_packing_fraction, false, false}, "dimensionless", "phi",
                  "Volume fraction N (4/3) pi a^3 / L^3 of the cubic periodic box. Disordered "
-                 "starts (random, compress) are limited to random close packing (0.64); "
-                 "freezing 0.494, melting 0.545."));
+                 "starts (random, compress) are limited to random close packing (0.64); the "
+                 "fluid ends at freezing (edbd-theory --curve state-point, column "
+                 "freezing_packing_fraction)."));
   r.push_back(real_param("system", &C::system, "radius", &SystemConfig::radius, positive, "length",
                          "a", "Sphere radius a; the contact distance is sigma = 2 a."));
   r.push_back(real_param("system", &C::system, "mass", &SystemConfig::mass, positive, "mass", "m",

@@ -35,7 +35,11 @@ inline constexpr RealRange unit_half_open{0.0, 1.0, false, true};        // (0, 
 
 struct IntRange {
   uint64_t lo, hi;
-  std::string text() const { return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]"; }
+  std::string text() const {  // appended, not "[" + ...: GCC 12 warns falsely (-Wrestrict) on that
+    std::string t = "[";
+    t.append(std::to_string(lo)).append(", ").append(std::to_string(hi)).append("]");
+    return t;
+  }
 };
 
 struct Param {
