@@ -34,13 +34,15 @@ io::Provenance provenance(const cli::Invocation& invocation) {
 namespace {
 
 // Peak resident memory per particle of the stage programs, measured: max RSS (GNU time) of
-// edbd-init, edbd-equilibrate and edbd-produce at N = 32000 and N = 256000 (phi = 0.3, the
-// event-driven engine, 2026-12), the slope between them rounded up, plus the programs' own base.
+// edbd-init, edbd-equilibrate and edbd-produce at N = 32000 and N = 256000 (phi = 0.3, 2026-12),
+// the slope between them rounded up, plus the programs' own base. For equilibrate and produce the
+// larger of the event-driven engine and time-stepping Brownian dynamics (dynamics.method; the
+// slopes on 2026-12-21: equilibrate 842 and 907, produce 654 and 710 bytes per particle).
 struct MemoryUse {
   std::string_view program;
   double bytes_per_particle;
 };
-constexpr MemoryUse memory_use[] = {{"edbd-init", 200}, {"edbd-equilibrate", 800}, {"edbd-produce", 700}};
+constexpr MemoryUse memory_use[] = {{"edbd-init", 200}, {"edbd-equilibrate", 950}, {"edbd-produce", 750}};
 constexpr double base_bytes = 64.0 * (1 << 20);
 
 // The first number of a file such as /sys/fs/cgroup/memory.max ("max" or missing: 0).
