@@ -10,15 +10,25 @@
 
 namespace edbd {
 
+namespace {
+
+// cos x and sin(x)/x as series in x^2 (x half the rotation angle, physics.md sec. 1): Horner
+// forms without division or square root. Below series_limit the first omitted terms, x^8/8! and
+// x^8/9!, are below 2e-17: exact to rounding. The vector sweep below uses the same operations.
+constexpr double series_limit = 9e-4;
+constexpr double cos_series[3] = {1.0 / 2.0, 1.0 / 24.0, 1.0 / 720.0};
+constexpr double sinc_series[3] = {1.0 / 6.0, 1.0 / 120.0, 1.0 / 5040.0};
+
+}  // namespace
+
 void rotate_free(Quat& q, const Vec3& w, double dt) {
   // physics.md sec. 1: q <- exp(w dt/2) (x) q with the space-frame angular velocity w.
   const double x2 = 0.25 * w.squaredNorm() * dt * dt;  // (half the rotation angle)^2
   if (x2 == 0.0) return;
   double cos_x, sin_x_over_speed;
-  if (x2 < 9e-4) {
-    // Taylor series in x^2, truncation error below x^8/8! < 2e-17: exact to rounding.
-    cos_x = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
-    sin_x_over_speed = 0.5 * dt * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
+  if (x2 < series_limit) {
+    cos_x = 1.0 - x2 * (cos_series[0] - x2 * (cos_series[1] - x2 * cos_series[2]));
+    sin_x_over_speed = 0.5 * dt * (1.0 - x2 * (sinc_series[0] - x2 * (sinc_series[1] - x2 * sinc_series[2])));
   } else {
     const double x = std::sqrt(x2);
     cos_x = std::cos(x);
@@ -72,9 +82,13 @@ EDBD_AVX2 __m256d sub(__m256d a, __m256d b) { return _mm256_sub_pd(a, b); }
 EDBD_AVX2 __m256d mul(__m256d a, __m256d b) { return _mm256_mul_pd(a, b); }
 EDBD_AVX2 __m256d div(__m256d a, __m256d b) { return _mm256_div_pd(a, b); }
 EDBD_AVX2 __m256d broadcast(double x) { return _mm256_set1_pd(x); }
+// rotate_free's series on four lanes, operand for operand.
+EDBD_AVX2 __m256d series(__m256d x2, const double (&c)[3]) {
+  return sub(broadcast(1.0), mul(x2, sub(broadcast(c[0]), mul(x2, sub(broadcast(c[1]), mul(x2, broadcast(c[2])))))));
+}
 
 // Four particles i0 .. i0 + 3 that are all swept: sweep_one's operations on four lanes
-// (rotate_free's Taylor branch and Eigen's quaternion product, operand for operand). Returns
+// (rotate_free's series branch and Eigen's quaternion product, operand for operand). Returns
 // the lanes left to sweep_one: rotation angle too large for the series, or no time elapsed.
 template <bool redraw>
 __attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, uint32_t i0) {
@@ -97,13 +111,8 @@ __attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, ui
   const __m256d time = broadcast(s.time), dt = sub(time, t);
   px = add(px, mul(vx, dt)), py = add(py, mul(vy, dt)), pz = add(pz, mul(vz, dt));
   const __m256d x2 = mul(mul(mul(broadcast(0.25), add(add(mul(wx, wx), mul(wy, wy)), mul(wz, wz))), dt), dt);
-  const __m256d one = broadcast(1.0);
-  const __m256d cos_x = sub(one, mul(div(x2, broadcast(2.0)),
-                                     sub(one, mul(div(x2, broadcast(12.0)), sub(one, div(x2, broadcast(30.0)))))));
-  const __m256d sin_x_over_speed =
-      mul(mul(broadcast(0.5), dt),
-          sub(one, mul(div(x2, broadcast(6.0)),
-                       sub(one, mul(div(x2, broadcast(20.0)), sub(one, div(x2, broadcast(42.0))))))));
+  const __m256d cos_x = series(x2, cos_series);
+  const __m256d sin_x_over_speed = mul(mul(broadcast(0.5), dt), series(x2, sinc_series));
   const __m256d ax = mul(sin_x_over_speed, wx), ay = mul(sin_x_over_speed, wy), az = mul(sin_x_over_speed, wz);
   const __m256d aw = cos_x;
   __m256d rx = sub(add(mul(aw, bx), mul(ay, bz)), sub(mul(az, by), mul(ax, bw)));
@@ -114,10 +123,10 @@ __attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, ui
   const __m256d f = sub(broadcast(1.5), mul(broadcast(0.5), norm));
   rx = mul(rx, f), ry = mul(ry, f), rz = mul(rz, f), rw = mul(rw, f);
 
-  // Lanes for the scalar code: dt == 0 (nothing moves) or x2 >= 9e-4 (sin and cos); x2 == 0
+  // Lanes for the scalar code: dt == 0 (nothing moves) or x2 >= series_limit (sin and cos); x2 == 0
   // (no rotation) keeps q.
   const __m256d scalar = _mm256_or_pd(_mm256_cmp_pd(dt, _mm256_setzero_pd(), _CMP_EQ_OQ),
-                                      _mm256_cmp_pd(x2, broadcast(9e-4), _CMP_NLT_UQ));
+                                      _mm256_cmp_pd(x2, broadcast(series_limit), _CMP_NLT_UQ));
   const __m256d still = _mm256_cmp_pd(x2, _mm256_setzero_pd(), _CMP_EQ_OQ);
   rx = _mm256_blendv_pd(rx, bx, still), ry = _mm256_blendv_pd(ry, by, still);
   rz = _mm256_blendv_pd(rz, bz, still), rw = _mm256_blendv_pd(rw, bw, still);

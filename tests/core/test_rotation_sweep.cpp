@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "core/random.hpp"
@@ -129,4 +130,38 @@ TEST_CASE("rotation sweep: free motion without redraw equals the scalar rule bit
       CHECK(moved > 0);
     }
   }
+}
+
+TEST_CASE("rotation sweep: the series rotation equals the exact one to rounding", "[rotation sweep]") {
+  // Below x^2 = 9e-4 (x half the angle) rotate_free uses series for cos x and sin(x)/x; the first
+  // omitted terms are below x^8/8!, so it must agree with exp(w dt/2) (x) q from sin and cos in
+  // long double to that plus a few rounding errors of the product and the renormalisation.
+  RandomStream rng(3, make_stream_id(RandomPurpose::general, 32), 0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  double worst = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    Quat q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    q.normalize();
+    const Vec3 w(rng.normal(), rng.normal(), rng.normal());
+    const double x2_target = 9e-4 * std::pow(rng.uniform(), k % 2 == 0 ? 1.0 : 8.0);  // also small
+    const double dt = std::sqrt(4.0 * x2_target / w.squaredNorm());
+    const long double x = 0.5L * dt * std::sqrt(static_cast<long double>(w.squaredNorm()));
+    if (!(x * x < 9e-4L)) continue;
+    const long double s = std::sin(x) / x * 0.5L * dt, c = std::cos(x);
+    const long double a[4] = {s * w.x(), s * w.y(), s * w.z(), c}, b[4] = {q.x(), q.y(), q.z(), q.w()};
+    const long double exact[4] = {a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
+                                  a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
+                                  a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3],
+                                  a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2]};
+    Quat series = q;
+    rotate_free(series, w, dt);
+    const double tolerance = 8.0 * eps + static_cast<double>(x * x * x * x * x * x * x * x) / 40320.0;
+    for (int c4 = 0; c4 < 4; ++c4) {
+      const double error = std::abs(static_cast<double>(series.coeffs()[c4] - exact[c4]));
+      worst = std::max(worst, error / tolerance);
+      REQUIRE(error <= tolerance);
+    }
+  }
+  INFO("worst error / tolerance " << worst);
+  CHECK(worst > 0.0);
 }
