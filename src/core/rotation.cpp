@@ -12,9 +12,10 @@ namespace edbd {
 
 namespace {
 
-// cos x and sin(x)/x as series in x^2 (x half the rotation angle, physics.md sec. 1): Horner
-// forms without division or square root. Below series_limit the first omitted terms, x^8/8! and
-// x^8/9!, are below 2e-17: exact to rounding. The vector sweep below uses the same operations.
+// cos x and sin(x)/x as series in x^2 (x half the rotation angle, physics.md sec. 1), as
+// (1 - c0 x^2) + x^4 (c1 - c2 x^2): no division or square root, and a short chain of dependent
+// operations (the redraw sweep waits on it). Below series_limit the first omitted terms, x^8/8!
+// and x^8/9!, are below 2e-17: exact to rounding. The vector sweep below uses the same operations.
 constexpr double series_limit = 9e-4;
 constexpr double cos_series[3] = {1.0 / 2.0, 1.0 / 24.0, 1.0 / 720.0};
 constexpr double sinc_series[3] = {1.0 / 6.0, 1.0 / 120.0, 1.0 / 5040.0};
@@ -23,16 +24,18 @@ constexpr double sinc_series[3] = {1.0 / 6.0, 1.0 / 120.0, 1.0 / 5040.0};
 
 void rotate_free(Quat& q, const Vec3& w, double dt) {
   // physics.md sec. 1: q <- exp(w dt/2) (x) q with the space-frame angular velocity w.
-  const double x2 = 0.25 * w.squaredNorm() * dt * dt;  // (half the rotation angle)^2
+  const double half_dt = 0.5 * dt;
+  const double x2 = w.squaredNorm() * (half_dt * half_dt);  // (half the rotation angle)^2
   if (x2 == 0.0) return;
   double cos_x, sin_x_over_speed;
   if (x2 < series_limit) {
-    cos_x = 1.0 - x2 * (cos_series[0] - x2 * (cos_series[1] - x2 * cos_series[2]));
-    sin_x_over_speed = 0.5 * dt * (1.0 - x2 * (sinc_series[0] - x2 * (sinc_series[1] - x2 * sinc_series[2])));
+    const double x4 = x2 * x2;
+    cos_x = (1.0 - x2 * cos_series[0]) + x4 * (cos_series[1] - x2 * cos_series[2]);
+    sin_x_over_speed = half_dt * ((1.0 - x2 * sinc_series[0]) + x4 * (sinc_series[1] - x2 * sinc_series[2]));
   } else {
     const double x = std::sqrt(x2);
     cos_x = std::cos(x);
-    sin_x_over_speed = 0.5 * dt * std::sin(x) / x;
+    sin_x_over_speed = half_dt * std::sin(x) / x;
   }
   const Quat dq(cos_x, sin_x_over_speed * w.x(), sin_x_over_speed * w.y(), sin_x_over_speed * w.z());
   q = dq * q;
@@ -69,6 +72,7 @@ void sweep_one(const SpinRedrawSweep& s, uint32_t i) {
 }
 
 #ifdef EDBD_HAVE_AVX2_VARIANT
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "the sweep loads four spins as 12 consecutive doubles");
 #define EDBD_AVX2 __attribute__((target("avx2"), always_inline)) inline
 
 EDBD_AVX2 void transpose4(__m256d& a, __m256d& b, __m256d& c, __m256d& d) {
@@ -83,8 +87,8 @@ EDBD_AVX2 __m256d mul(__m256d a, __m256d b) { return _mm256_mul_pd(a, b); }
 EDBD_AVX2 __m256d div(__m256d a, __m256d b) { return _mm256_div_pd(a, b); }
 EDBD_AVX2 __m256d broadcast(double x) { return _mm256_set1_pd(x); }
 // rotate_free's series on four lanes, operand for operand.
-EDBD_AVX2 __m256d series(__m256d x2, const double (&c)[3]) {
-  return sub(broadcast(1.0), mul(x2, sub(broadcast(c[0]), mul(x2, sub(broadcast(c[1]), mul(x2, broadcast(c[2])))))));
+EDBD_AVX2 __m256d series(__m256d x2, __m256d x4, const double (&c)[3]) {
+  return add(sub(broadcast(1.0), mul(x2, broadcast(c[0]))), mul(x4, sub(broadcast(c[1]), mul(x2, broadcast(c[2])))));
 }
 
 // Four particles i0 .. i0 + 3 that are all swept: sweep_one's operations on four lanes
@@ -103,16 +107,20 @@ __attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, ui
   __m256d bx = _mm256_loadu_pd(q[0].coeffs().data()), by = _mm256_loadu_pd(q[1].coeffs().data());
   __m256d bz = _mm256_loadu_pd(q[2].coeffs().data()), bw = _mm256_loadu_pd(q[3].coeffs().data());
   transpose4(bx, by, bz, bw);
-  const Vec3* w = s.spin + i0;
-  const __m256d wx = _mm256_set_pd(w[3].x(), w[2].x(), w[1].x(), w[0].x());
-  const __m256d wy = _mm256_set_pd(w[3].y(), w[2].y(), w[1].y(), w[0].y());
-  const __m256d wz = _mm256_set_pd(w[3].z(), w[2].z(), w[1].z(), w[0].z());
+  // The four spins are 12 consecutive doubles (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3).
+  double* w = &s.spin[i0].x();
+  const __m256d w0 = _mm256_loadu_pd(w), w1 = _mm256_loadu_pd(w + 4), w2 = _mm256_loadu_pd(w + 8);
+  const __m256d x0y0x2y2 = _mm256_blend_pd(w0, w1, 0xC), z0x1z2x3 = _mm256_permute2f128_pd(w0, w2, 0x21);
+  const __m256d y1z1y3z3 = _mm256_blend_pd(w1, w2, 0xC);
+  const __m256d wx = _mm256_blend_pd(x0y0x2y2, z0x1z2x3, 0xA), wy = _mm256_shuffle_pd(x0y0x2y2, y1z1y3z3, 0x5);
+  const __m256d wz = _mm256_blend_pd(z0x1z2x3, y1z1y3z3, 0xA);
 
   const __m256d time = broadcast(s.time), dt = sub(time, t);
   px = add(px, mul(vx, dt)), py = add(py, mul(vy, dt)), pz = add(pz, mul(vz, dt));
-  const __m256d x2 = mul(mul(mul(broadcast(0.25), add(add(mul(wx, wx), mul(wy, wy)), mul(wz, wz))), dt), dt);
-  const __m256d cos_x = series(x2, cos_series);
-  const __m256d sin_x_over_speed = mul(mul(broadcast(0.5), dt), series(x2, sinc_series));
+  const __m256d half_dt = mul(broadcast(0.5), dt);
+  const __m256d x2 = mul(add(add(mul(wx, wx), mul(wy, wy)), mul(wz, wz)), mul(half_dt, half_dt)), x4 = mul(x2, x2);
+  const __m256d cos_x = series(x2, x4, cos_series);
+  const __m256d sin_x_over_speed = mul(half_dt, series(x2, x4, sinc_series));
   const __m256d ax = mul(sin_x_over_speed, wx), ay = mul(sin_x_over_speed, wy), az = mul(sin_x_over_speed, wz);
   const __m256d aw = cos_x;
   __m256d rx = sub(add(mul(aw, bx), mul(ay, bz)), sub(mul(az, by), mul(ax, bw)));
@@ -134,16 +142,27 @@ __attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, ui
 
   transpose4(px, py, pz, t = time);
   transpose4(rx, ry, rz, rw);
-  alignas(32) double wd[4];
-  if constexpr (redraw) _mm256_store_pd(wd, _mm256_sqrt_pd(div(broadcast(s.kT), _mm256_loadu_pd(s.inertia + i0))));
-  const double* z = s.normals + 3 * std::size_t{i0};
   const __m256d rows[4] = {px, py, pz, t}, quats[4] = {rx, ry, rz, rw};
   for (unsigned l = 0; l < 4; ++l) {
     if (left >> l & 1u) continue;
     _mm256_store_pd(&k[l].position.x(), rows[l]);
     _mm256_storeu_pd(q[l].coeffs().data(), quats[l]);
-    if constexpr (redraw) {
-      for (int c = 0; c < 3; ++c) s.spin[i0 + l][c] = wd[l] * z[3 * l + c];
+  }
+  if constexpr (redraw) {
+    const __m256d width = _mm256_sqrt_pd(div(broadcast(s.kT), _mm256_loadu_pd(s.inertia + i0)));
+    const double* z = s.normals + 3 * std::size_t{i0};
+    if (left == 0) {  // spin c of lane l = width_l z_(3 l + c): the widths spread as the spins lie
+      _mm256_storeu_pd(w, mul(_mm256_permute4x64_pd(width, 0x40), _mm256_loadu_pd(z)));
+      _mm256_storeu_pd(w + 4, mul(_mm256_permute4x64_pd(width, 0xA5), _mm256_loadu_pd(z + 4)));
+      _mm256_storeu_pd(w + 8, mul(_mm256_permute4x64_pd(width, 0xFE), _mm256_loadu_pd(z + 8)));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.epoch + i0), _mm256_set1_epi64x(static_cast<long long>(s.index)));
+      return left;
+    }
+    alignas(32) double wd[4];
+    _mm256_store_pd(wd, width);
+    for (unsigned l = 0; l < 4; ++l) {
+      if (left >> l & 1u) continue;
+      for (int c = 0; c < 3; ++c) w[3 * l + c] = wd[l] * z[3 * l + c];
       s.epoch[i0 + l] = s.index;
     }
   }
