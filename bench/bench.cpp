@@ -23,6 +23,7 @@
 #include "io/h5md.hpp"
 #include "pipeline/stages.hpp"
 #include "core/random.hpp"
+#include "core/random_batch.hpp"
 #include "core/simulation.hpp"
 #include "core/version.hpp"
 #include "bd/brownian_dynamics.hpp"
@@ -47,6 +48,13 @@ double resident_bytes() {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// CPU time of the calling thread (robust on a shared machine).
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // Smallest FCC size 4 n^3 >= n_target.
@@ -110,6 +118,24 @@ double random_number_floor_seconds(std::size_t n, double t_total, double dt_t, d
   return wall;
 }
 
+// The batched normals of the Brownian redraws alone (random_batch.hpp): ns per particle triple,
+// the kernel the engine uses, on N-particle redraws; thread CPU time, best of 5 rounds.
+double ns_per_normal_triple(uint32_t n) {
+  constexpr uint64_t redraws = 1000;
+  std::vector<double> out(3 * std::size_t{n});
+  double best = infinity, sink = 0.0;
+  for (int round = 0; round < 5; ++round) {
+    const double c0 = thread_cpu_seconds();
+    for (uint64_t k = 0; k < redraws; ++k) {
+      normal_triples(7, make_stream_id(RandomPurpose::general, k), 0, n, out.data());
+      sink += out[3 * (k % n)];
+    }
+    best = std::min(best, thread_cpu_seconds() - c0);
+  }
+  if (sink == 12345.678) std::printf("#\n");  // keep the loop
+  return 1e9 * best / (static_cast<double>(redraws) * n);
+}
+
 // The thesis's standard system: N = 1372, a = 1, phi = 0.494, dt_t = 0.01, dt_r = 0.003,
 // Coulomb friction mu = 0.5, simulated to t_total; plus the same with a smooth rule and no
 // rotational bath, to split the cost.
@@ -137,11 +163,13 @@ void thesis_brownian_case(double t_total) {
   const double wall = run(coulomb_rule(0.5, 1.0), dt_r, full);
   const double wall_smooth = run(SmoothRule{}, infinity, smooth);
   const double floor = random_number_floor_seconds(n, t_total, dt_t, dt_r);
+  const double triple_ns = ns_per_normal_triple(static_cast<uint32_t>(n));
   std::printf(
       "case=d_thesis_brownian N=%zu phi=%.3f t=%.0f dt_t=%g dt_r=%g rule=coulomb mu=0.5 wall_s=%.2f "
-      "wall_s_smooth_translational_only=%.2f random_floor_s=%.2f collisions=%llu "
+      "wall_s_smooth_translational_only=%.2f random_floor_s=%.2f ns_per_normal_triple=%.2f "
+      "normal_triples_kernel=%s collisions=%llu "
       "collisions_per_s=%.4g predictions=%llu pair_checks=%llu redraws=%llu version=%s\n",
-      n, phi, t_total, dt_t, dt_r, wall, wall_smooth, floor,
+      n, phi, t_total, dt_t, dt_r, wall, wall_smooth, floor, triple_ns, normal_triples_variant().name,
       static_cast<unsigned long long>(full.collisions), full.collisions / wall,
       static_cast<unsigned long long>(full.predictions), static_cast<unsigned long long>(full.pair_checks),
       static_cast<unsigned long long>(full.translational_redraws), version);
@@ -228,25 +256,20 @@ void brownian_dynamics_case() {
   o.seed = 45;
   bd::BrownianDynamics sim(std::move(s), box, o);
   sim.run_steps(200);
-  const auto cpu_seconds = [] {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-  };
   double best_wall = infinity, best_cpu = infinity, floor_wall = infinity, floor_cpu = infinity, sink = 0.0;
   sim.reset_counters();
   for (int round = 0; round < 3; ++round) {
     auto w0 = std::chrono::steady_clock::now();
-    double c0 = cpu_seconds();
+    double c0 = thread_cpu_seconds();
     sim.run_steps(steps);
-    best_wall = std::min(best_wall, seconds_since(w0)), best_cpu = std::min(best_cpu, cpu_seconds() - c0);
-    w0 = std::chrono::steady_clock::now(), c0 = cpu_seconds();
+    best_wall = std::min(best_wall, seconds_since(w0)), best_cpu = std::min(best_cpu, thread_cpu_seconds() - c0);
+    w0 = std::chrono::steady_clock::now(), c0 = thread_cpu_seconds();
     for (uint64_t k = 0; k < steps; ++k)
       for (uint32_t i = 0; i < n; ++i) {
         RandomStream rng(7, make_stream_id(RandomPurpose::brownian_displacement, k), i);
         sink += rng.normal() + rng.normal() + rng.normal() + rng.normal() + rng.normal() + rng.normal();
       }
-    floor_wall = std::min(floor_wall, seconds_since(w0)), floor_cpu = std::min(floor_cpu, cpu_seconds() - c0);
+    floor_wall = std::min(floor_wall, seconds_since(w0)), floor_cpu = std::min(floor_cpu, thread_cpu_seconds() - c0);
   }
   if (sink == 12345.678) std::printf("#\n");  // keep the loop
   const double particle_steps = static_cast<double>(n) * static_cast<double>(steps);

@@ -22,6 +22,7 @@ FIGURES = {
     "cpu_s": False,
     "wall_s_smooth_translational_only": False,
     "random_floor_s": False,
+    "ns_per_normal_triple": False,
     "frames_per_s": True,
     "bytes_per_particle": False,
     "rss_bytes_per_particle": False,
