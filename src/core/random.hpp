@@ -44,11 +44,24 @@
 // r = 3.6541528853610088); on average 1.022 next_u64() per normal. Tables: ziggurat_detail,
 // compile-time constants. The full algorithm is documented at RandomStream::normal().
 //
+// normal_triple() (the Brownian redraws: three normals per particle and event, stream = redraw
+// event, substream = particle id) has a layout of its own: one Philox block, block 0 of (seed,
+// stream, substream), words b0 b1 b2 b3, supplies the first ziggurat trial of all three normals:
+//   normal k (k = 0, 1, 2):  magnitude uniform  b_k (32 bit): k = b_k 2^21, x = fl(k 2^-53 x_i)
+//                            layer index i      b3 bits 8k .. 8k + 7
+//                            sign               b3 bit 24 + k (1 = negative)
+//   b3 bits 27..31 unused. So each first trial has 41 independent bits (32-bit magnitude grid,
+// x_i 2^-32) and the three trials share none. A normal whose first trial the fast path rejects
+// (1.5 %) continues exactly as normal() does, with the words of the same stream from block 1 on
+// (RandomStream(seed, stream, substream, 1)), shared in the order k = 0, 1, 2.
+//
 // Reproducibility contract: the sequence of values of every draw function below, for given
 // (seed, stream, substream), is part of the results' provenance. It changed with the switch of
 // normal() from the polar method to the ziggurat (before any release); any future change of a
 // transform, of the tables or of the bit layout changes every simulation result and needs the
-// same deliberate decision. tests/core/test_random.cpp pins the first normals of one stream.
+// same deliberate decision. tests/core/test_random.cpp pins the first normals of one stream and
+// the first triples of normal_triple() (changed from three normal() of one stream to the
+// one-block layout above in issue 12).
 // ---------------------------------------------------------------------------------------------
 #include <array>
 #include <bit>
@@ -315,13 +328,24 @@ inline constexpr ziggurat_detail::ZigguratTables ziggurat_tables = ziggurat_deta
 // identically. Not thread-safe (one object per thread / per event).
 class RandomStream {
  public:
-  // substream must be < 2^32 (std::out_of_range otherwise).
-  RandomStream(std::uint64_t seed, std::uint64_t stream, std::uint64_t substream)
+  // substream must be < 2^32 (std::out_of_range otherwise). The words start at block
+  // first_block (normal_triple() continues its streams at block 1).
+  RandomStream(std::uint64_t seed, std::uint64_t stream, std::uint64_t substream, std::uint32_t first_block = 0)
       : key_{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)},
+        block_(first_block),
         substream_(static_cast<std::uint32_t>(substream)),
         stream_lo_(static_cast<std::uint32_t>(stream)),
         stream_hi_(static_cast<std::uint32_t>(stream >> 32)) {
     if (substream >> 32) throw std::out_of_range("RandomStream: substream >= 2^32");
+  }
+
+  // The same stream from block `block` on, whose words (random_block(seed, stream, substream,
+  // block)) the caller has computed (e.g. in vector lanes): continues identically. block < 2^32 - 1.
+  RandomStream(std::uint64_t seed, std::uint64_t stream, std::uint64_t substream, std::uint32_t block,
+               const std::array<std::uint32_t, 4>& words)
+      : RandomStream(seed, stream, substream, block + 1) {
+    for (std::uint32_t j = 0; j < 4; ++j) buf_[4 + j] = words[j];
+    pos_ = 4;
   }
 
   // Next 32-bit word of the sequence.
@@ -370,8 +394,10 @@ class RandomStream {
   // grid of k and double rounding. Mean cost: 1.0067 trials, about 1.022 next_u64() per normal.
   // The wedge and tail use libm's std::exp / std::log; the fast path is exact IEEE arithmetic.
   // |z| <= r + 53 ln 2 / r = 13.71 (U1 >= 2^-53).
-  double normal() {
-    const std::uint64_t u = next_u64();
+  double normal() { return normal(next_u64()); }
+
+  // normal() with the first trial's word u given (normal_triple()); further trials draw from here.
+  double normal(std::uint64_t u) {
     const ziggurat_detail::ZigguratLayer& l = ziggurat_tables.layer[u & 0xFF];
     const std::uint64_t k = u >> 11;
     if (k < l.kmax) [[likely]]
@@ -410,10 +436,11 @@ class RandomStream {
 
   // Computes the next two blocks (block_, block_ + 1) at once: the Philox latency, not its
   // throughput, bounds a draw loop, and two interleaved blocks cost little more than one. The
-  // word sequence is the same as block by block. block_ is even, so block_ + 1 <= 2^32 - 1.
-  // Out of line (once per 4 draws), which keeps the inlined draw functions small.
+  // word sequence is the same as block by block. block_ + 1 must be <= 2^32 - 1 (a stream from an
+  // odd first block ends before block 2^32 - 1). Out of line (once per 4 draws), which keeps the
+  // inlined draw functions small.
   [[gnu::noinline]] void refill() {
-    if (block_ > 0xFFFFFFFFu) [[unlikely]]
+    if (block_ >= 0xFFFFFFFFu) [[unlikely]]
       throw std::length_error("RandomStream: more than 2^32 Philox blocks drawn from one stream");
     philox_detail::philox4x32_two({static_cast<std::uint32_t>(block_), substream_, stream_lo_, stream_hi_},
                                   key_, buf_);
@@ -424,7 +451,7 @@ class RandomStream {
   static constexpr std::uint32_t buffer_words = 8;
   std::array<std::uint32_t, buffer_words> buf_{};
   std::array<std::uint32_t, 2> key_;
-  std::uint64_t block_ = 0;  // next block to compute (even); only < 2^32 is used
+  std::uint64_t block_;  // next block to compute; only < 2^32 - 1 is used
   std::uint32_t substream_;
   std::uint32_t stream_lo_;
   std::uint32_t stream_hi_;
@@ -441,6 +468,26 @@ class RandomStream {
   return philox4x32({block, static_cast<std::uint32_t>(substream), static_cast<std::uint32_t>(stream),
                      static_cast<std::uint32_t>(stream >> 32)},
                     {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)});
+}
+
+// ------------------------------------------------------------------ normal triples
+
+// The 64-bit first-trial word of normal k (0, 1, 2) of a triple, in normal(u)'s form, from the
+// triple's block b (layout above): u = b_k << 32 | sign << 8 | layer, so u >> 11 = b_k 2^21.
+[[nodiscard]] constexpr std::uint64_t triple_trial_word(const std::array<std::uint32_t, 4>& b, int k) noexcept {
+  return std::uint64_t{b[k]} << 32 | std::uint64_t{(b[3] >> (24 + k)) & 1u} << 8 | ((b[3] >> (8 * k)) & 0xFFu);
+}
+
+// The three normals of a triple given its block 0, b, and its stream from block 1 on, rest
+// (layout above).
+inline void normal_triple(const std::array<std::uint32_t, 4>& b, RandomStream rest, double* out) {
+  for (int k = 0; k < 3; ++k) out[k] = rest.normal(triple_trial_word(b, k));
+}
+
+// The three normals of (seed, stream, substream): the definition random_batch.hpp computes in bulk.
+inline void normal_triple(std::uint64_t seed, std::uint64_t stream, std::uint32_t substream, double* out) {
+  // (rest calls Philox only if a trial is rejected)
+  normal_triple(random_block(seed, stream, substream, 0), RandomStream(seed, stream, substream, 1), out);
 }
 
 }  // namespace edbd

@@ -3,6 +3,10 @@
 
 #include "core/random.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define EDBD_HAVE_AVX2_VARIANT 1
@@ -12,112 +16,169 @@ namespace edbd {
 
 namespace {
 
-// Three normals of one stream, one RandomStream::normal() after the other.
-void stream_triple(uint64_t seed, uint64_t stream, uint32_t substream, double* out) {
-  RandomStream rng(seed, stream, substream);
-  for (int k = 0; k < 3; ++k) out[k] = rng.normal();
-}
-
 void normal_triples_scalar(uint64_t seed, uint64_t stream, uint32_t first, uint32_t count, double* out) {
-  for (uint32_t l = 0; l < count; ++l) stream_triple(seed, stream, first + l, out + 3 * l);
+  for (uint32_t l = 0; l < count; ++l) normal_triple(seed, stream, first + l, out + 3 * std::size_t{l});
 }
 
 #ifdef EDBD_HAVE_AVX2_VARIANT
 #define EDBD_AVX2 __attribute__((target("avx2"), always_inline)) inline
 
-// 32 x 32 -> 64-bit products of the eight lanes of c with m: high and low halves.
-EDBD_AVX2 void mul_hi_lo(__m256i c, __m256i m, __m256i& hi, __m256i& lo) {
-  const __m256i even = _mm256_mul_epu32(c, m);                         // lanes 0, 2, 4, 6
-  const __m256i odd = _mm256_mul_epu32(_mm256_srli_epi64(c, 32), m);  // lanes 1, 3, 5, 7
-  hi = _mm256_blend_epi32(_mm256_srli_epi64(even, 32), odd, 0xAA);
-  lo = _mm256_blend_epi32(even, _mm256_slli_epi64(odd, 32), 0xAA);
-}
+// The vector lanes hold four streams each, one 32-bit word per 64-bit lane, in the lane's low
+// half (_mm256_mul_epu32 reads only those; the high halves carry junk until masked).
+// Sets of four streams per step, their Philox rounds interleaved: the latency of the rounds,
+// not their throughput, bounds one set.
+constexpr int sets = 4;
+constexpr uint32_t streams_per_step = 4 * sets;
 
-// philox4x32-10 (random.hpp) of eight counters at once, one per lane; common key.
-EDBD_AVX2 void philox8(__m256i& c0, __m256i& c1, __m256i& c2, __m256i& c3, uint64_t seed) {
-  const __m256i m0 = _mm256_set1_epi32(static_cast<int>(philox_detail::M0));
-  const __m256i m1 = _mm256_set1_epi32(static_cast<int>(philox_detail::M1));
+// philox4x32-10 (random.hpp) of 4 x sets counters at once, c[set][word]; common key. One
+// round: hi:lo = M0 c0 and M1 c2 (64-bit lanes), then c0 = hi(M1 c2) ^ c1 ^ k0, c1 = lo(M1 c2),
+// c2 = hi(M0 c0) ^ c3 ^ k1, c3 = lo(M0 c0).
+EDBD_AVX2 void philox4(__m256i (&c)[sets][4], uint64_t seed) {
+  const __m256i m0 = _mm256_set1_epi64x(philox_detail::M0);
+  const __m256i m1 = _mm256_set1_epi64x(philox_detail::M1);
   uint32_t k0 = static_cast<uint32_t>(seed), k1 = static_cast<uint32_t>(seed >> 32);
   for (int r = 0; r < 10; ++r) {
-    __m256i hi0, lo0, hi1, lo1;
-    mul_hi_lo(c0, m0, hi0, lo0);
-    mul_hi_lo(c2, m1, hi1, lo1);
-    c0 = _mm256_xor_si256(_mm256_xor_si256(hi1, c1), _mm256_set1_epi32(static_cast<int>(k0)));
-    c2 = _mm256_xor_si256(_mm256_xor_si256(hi0, c3), _mm256_set1_epi32(static_cast<int>(k1)));
-    c1 = lo1;
-    c3 = lo0;
+    for (auto& w : c) {
+      const __m256i p0 = _mm256_mul_epu32(w[0], m0), p1 = _mm256_mul_epu32(w[2], m1);
+      w[0] = _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p1, 32), w[1]), _mm256_set1_epi64x(k0));
+      w[2] = _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p0, 32), w[3]), _mm256_set1_epi64x(k1));
+      w[1] = p1;
+      w[3] = p0;
+    }
     k0 += philox_detail::W0;
     k1 += philox_detail::W1;
   }
 }
 
-// The layer records (kmax, w) of words l and l + 2, in the low and high 128-bit halves.
-EDBD_AVX2 __m256i layer_pair(const uint64_t (&word)[4], int l) {
-  const auto record = [](uint64_t u) {
-    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(&ziggurat_tables.layer[u & 0xFF]));
+// The first trial of normal k of four triples (random.hpp, normal triples) by normal(u)'s fast
+// path, from the streams' words b_k and b3 (lanes) and b3 stored in b3_words: x where accepted,
+// the lanes' acceptance (k 2^21 < kmax) in `accepted` (all ones). The layers are loaded as four
+// 16-byte records (kmax, w) (faster than gathers, notably on AMD cores).
+EDBD_AVX2 __m256d ziggurat_trial4(__m256i bk, __m256i b3, const uint64_t* b3_words, int k, __m256i& accepted) {
+  const auto record = [&](int l) {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(&ziggurat_tables.layer[(b3_words[l] >> (8 * k)) & 0xFFu]));
   };
-  return _mm256_inserti128_si256(_mm256_castsi128_si256(record(word[l])), record(word[l + 2]), 1);
-}
-
-// The fast path of RandomStream::normal() on four 64-bit words at once: x where accepted (k <
-// kmax of the word's layer), the lanes' acceptance in `accepted` (all ones). k < 2^53 becomes a
-// double exactly, as static_cast<double>(int64_t) does, by two exact 32-bit halves. The layers
-// are loaded as four 16-byte records (faster than two gathers, notably on AMD cores).
-EDBD_AVX2 __m256d ziggurat_fast4(__m256i u, __m256i& accepted) {
-  alignas(32) uint64_t word[4];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(word), u);
-  const __m256i even = layer_pair(word, 0), odd = layer_pair(word, 1);  // words 0, 2 and 1, 3
+  const __m256i even = _mm256_inserti128_si256(_mm256_castsi128_si256(record(0)), record(2), 1);  // lanes 0, 2
+  const __m256i odd = _mm256_inserti128_si256(_mm256_castsi128_si256(record(1)), record(3), 1);   // lanes 1, 3
   const __m256i kmax = _mm256_unpacklo_epi64(even, odd);
   const __m256d w = _mm256_castsi256_pd(_mm256_unpackhi_epi64(even, odd));
-  const __m256i k = _mm256_srli_epi64(u, 11);
-  accepted = _mm256_cmpgt_epi64(kmax, k);  // both below 2^63
+  const __m256i m = _mm256_and_si256(bk, _mm256_set1_epi64x(0xFFFFFFFF));
+  accepted = _mm256_cmpgt_epi64(kmax, _mm256_slli_epi64(m, 21));  // both below 2^63
+  // b_k < 2^32 as a double exactly (2^52 + b_k - 2^52); times 2^21 exactly, then times w: the
+  // double of k = b_k 2^21 times w, as normal(u) rounds it.
   const __m256i magic = _mm256_set1_epi64x(0x4330000000000000);  // 2^52
-  const __m256d two52 = _mm256_castsi256_pd(magic);
-  const __m256d lo = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(k, _mm256_set1_epi64x(0xFFFFFFFF)), magic)), two52);
-  const __m256d hi = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64(k, 32), magic)), two52);
-  const __m256d kd = _mm256_add_pd(_mm256_mul_pd(hi, _mm256_set1_pd(4294967296.0)), lo);
-  const __m256i sign = _mm256_slli_epi64(_mm256_and_si256(u, _mm256_set1_epi64x(0x100)), 55);
-  return _mm256_castsi256_pd(_mm256_or_si256(_mm256_castpd_si256(_mm256_mul_pd(kd, w)), sign));
+  const __m256d md = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(m, magic)), _mm256_castsi256_pd(magic));
+  const __m256d x = _mm256_mul_pd(_mm256_mul_pd(md, _mm256_set1_pd(0x1p21)), w);
+  const __m256i sign = _mm256_and_si256(_mm256_slli_epi64(b3, 39 - k), _mm256_set1_epi64x(INT64_MIN));  // bit 24 + k
+  return _mm256_castsi256_pd(_mm256_or_si256(_mm256_castpd_si256(x), sign));
 }
 
-// Words lo, hi of lanes 4 h .. 4 h + 3 as 64-bit values lo | hi << 32.
-EDBD_AVX2 __m256i join(__m256i lo, __m256i hi, int h) {
-  const __m128i l = h ? _mm256_extracti128_si256(lo, 1) : _mm256_castsi256_si128(lo);
-  const __m128i u = h ? _mm256_extracti128_si256(hi, 1) : _mm256_castsi256_si128(hi);
-  return _mm256_or_si256(_mm256_cvtepu32_epi64(l), _mm256_slli_epi64(_mm256_cvtepu32_epi64(u), 32));
+// Normals a, b, c of four particles (lanes) into o[0 .. 11] as a0 b0 c0 a1 b1 c1 ...
+EDBD_AVX2 void store_triples4(__m256d a, __m256d b, __m256d c, double* o) {
+  const __m256d pa = _mm256_permute4x64_pd(a, _MM_SHUFFLE(1, 2, 3, 0));  // a0 a3 a2 a1
+  const __m256d pb = _mm256_permute_pd(b, 0b0101);                       // b1 b0 b3 b2
+  const __m256d pc = _mm256_permute4x64_pd(c, _MM_SHUFFLE(3, 0, 1, 2));  // c2 c1 c0 c3
+  _mm256_storeu_pd(o, _mm256_blend_pd(_mm256_blend_pd(pa, pb, 0b0010), pc, 0b0100));      // a0 b0 c0 a1
+  _mm256_storeu_pd(o + 4, _mm256_blend_pd(_mm256_blend_pd(pa, pb, 0b1001), pc, 0b0010));  // b1 c1 a2 b2
+  _mm256_storeu_pd(o + 8, _mm256_blend_pd(_mm256_blend_pd(pa, pb, 0b0100), pc, 0b1001));  // c2 a3 b3 c3
 }
 
-// Eight streams per step: blocks 0 and 1 of substreams first + l (RandomStream's first refill);
-// words 0-1, 2-3 and 4-5 are the three fast-path trials.
+// A stream with a rejected first trial, left for normal_triple(): its index in the batch, block 0.
+struct Rejected {
+  uint32_t index;
+  std::array<uint32_t, 4> block;
+};
+// The rejected streams of up to `chunk` streams are collected and completed after the vector
+// work, their blocks 1 in vector lanes too (interleaved, their long scalar chains slowed the
+// vector loop down, and a scalar RandomStream refill costs about four Philox blocks).
+constexpr uint32_t chunk = 256;
+
+struct RejectedList {
+  std::array<Rejected, chunk> item;
+  int size = 0;
+};
+
+// Four triples of streams index, ..., index + 3 of the batch into o[0 .. 11] from their blocks 0
+// (b, the streams in the lanes) by the fast path of the three first trials; the streams among the
+// first `lanes` with a rejected trial go to `rejected` (the others are discarded).
+EDBD_AVX2 void triples4(uint32_t index, int lanes, const __m256i (&b)[4], double* o, RejectedList& rejected) {
+  alignas(32) uint64_t word[4][4];
+  for (int j = 0; j < 4; ++j) _mm256_store_si256(reinterpret_cast<__m256i*>(word[j]), b[j]);
+  __m256i ok0, ok1, ok2;
+  const __m256d x0 = ziggurat_trial4(b[0], b[3], word[3], 0, ok0);
+  const __m256d x1 = ziggurat_trial4(b[1], b[3], word[3], 1, ok1);
+  const __m256d x2 = ziggurat_trial4(b[2], b[3], word[3], 2, ok2);
+  store_triples4(x0, x1, x2, o);
+  const unsigned ok = static_cast<unsigned>(
+      _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_and_si256(_mm256_and_si256(ok0, ok1), ok2))));
+  for (int l = 0; l < std::min(lanes, 4); ++l)
+    if (!(ok >> l & 1u))
+      rejected.item[rejected.size++] = {index + static_cast<uint32_t>(l),
+                                        {static_cast<uint32_t>(word[0][l]), static_cast<uint32_t>(word[1][l]),
+                                         static_cast<uint32_t>(word[2][l]), static_cast<uint32_t>(word[3][l])}};
+}
+
+// The triples of streams index, ..., index + streams_per_step - 1 of the batch (substreams
+// first + index, ...) into o, as triples4.
+EDBD_AVX2 void triples_step(uint64_t seed, uint64_t stream, uint32_t first, uint32_t index, int lanes, double* o,
+                            RejectedList& rejected) {
+  __m256i b[sets][4];
+  for (int s = 0; s < sets; ++s) {
+    const auto f = static_cast<long long>(first + index + 4 * static_cast<uint32_t>(s));
+    b[s][0] = _mm256_setzero_si256();  // block 0
+    b[s][1] = _mm256_add_epi64(_mm256_set1_epi64x(f), _mm256_set_epi64x(3, 2, 1, 0));  // substream (its low half)
+    b[s][2] = _mm256_set1_epi64x(static_cast<uint32_t>(stream));
+    b[s][3] = _mm256_set1_epi64x(static_cast<uint32_t>(stream >> 32));
+  }
+  philox4(b, seed);
+  for (int s = 0; s < sets; ++s) triples4(index + 4 * static_cast<uint32_t>(s), lanes - 4 * s, b[s], o + 12 * s, rejected);
+}
+
+// normal_triple() of the rejected streams into out, from their blocks 0 and 1, streams_per_step
+// blocks 1 at a time.
+EDBD_AVX2 void complete_rejected(uint64_t seed, uint64_t stream, uint32_t first, const RejectedList& rejected,
+                                 double* out) {
+  for (int j0 = 0; j0 < rejected.size; j0 += static_cast<int>(streams_per_step)) {
+    const auto item = [&](int j) { return rejected.item[std::min(j, rejected.size - 1)]; };
+    __m256i b[sets][4];
+    for (int s = 0; s < sets; ++s) {
+      const int j = j0 + 4 * s;
+      b[s][0] = _mm256_set1_epi64x(1);  // block 1
+      b[s][1] = _mm256_set_epi64x(first + item(j + 3).index, first + item(j + 2).index, first + item(j + 1).index,
+                                  first + item(j).index);
+      b[s][2] = _mm256_set1_epi64x(static_cast<uint32_t>(stream));
+      b[s][3] = _mm256_set1_epi64x(static_cast<uint32_t>(stream >> 32));
+    }
+    philox4(b, seed);
+    alignas(32) uint64_t word[sets][4][4];
+    for (int s = 0; s < sets; ++s)
+      for (int w = 0; w < 4; ++w) _mm256_store_si256(reinterpret_cast<__m256i*>(word[s][w]), b[s][w]);
+    for (int j = j0; j < std::min(rejected.size, j0 + static_cast<int>(streams_per_step)); ++j) {
+      const auto& w = word[(j - j0) / 4];
+      const int l = (j - j0) % 4;
+      const Rejected& r = rejected.item[j];
+      const std::array<uint32_t, 4> block1{static_cast<uint32_t>(w[0][l]), static_cast<uint32_t>(w[1][l]),
+                                           static_cast<uint32_t>(w[2][l]), static_cast<uint32_t>(w[3][l])};
+      normal_triple(r.block, RandomStream(seed, stream, first + r.index, 1, block1), out + 3 * std::size_t{r.index});
+    }
+  }
+}
+
 __attribute__((target("avx2"))) void normal_triples_avx2(uint64_t seed, uint64_t stream, uint32_t first,
                                                          uint32_t count, double* out) {
-  const __m256i lane = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
-  const __m256i stream_lo = _mm256_set1_epi32(static_cast<int>(static_cast<uint32_t>(stream)));
-  const __m256i stream_hi = _mm256_set1_epi32(static_cast<int>(static_cast<uint32_t>(stream >> 32)));
-  for (uint32_t l0 = 0; l0 < count; l0 += 8) {
-    const __m256i substream = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(first + l0)), lane);
-    __m256i a0 = _mm256_setzero_si256(), a1 = substream, a2 = stream_lo, a3 = stream_hi;
-    __m256i b0 = _mm256_set1_epi32(1), b1 = substream, b2 = stream_lo, b3 = stream_hi;
-    philox8(a0, a1, a2, a3, seed);
-    philox8(b0, b1, b2, b3, seed);
-    for (int h = 0; h < 2; ++h) {
-      __m256i ok0, ok1, ok2;
-      alignas(32) double x[3][4];
-      _mm256_store_pd(x[0], ziggurat_fast4(join(a0, a1, h), ok0));
-      _mm256_store_pd(x[1], ziggurat_fast4(join(a2, a3, h), ok1));
-      _mm256_store_pd(x[2], ziggurat_fast4(join(b0, b1, h), ok2));
-      const unsigned ok = static_cast<unsigned>(
-          _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_and_si256(_mm256_and_si256(ok0, ok1), ok2))));
-      for (uint32_t l = 0; l < 4; ++l) {
-        const uint32_t i = l0 + 4 * static_cast<uint32_t>(h) + l;
-        if (i >= count) break;
-        double* o = out + 3 * std::size_t{i};
-        if (ok >> l & 1u)
-          o[0] = x[0][l], o[1] = x[1][l], o[2] = x[2][l];
-        else
-          stream_triple(seed, stream, first + i, o);
-      }
+  static_assert(chunk % streams_per_step == 0);
+  for (uint32_t c = 0; c < count; c += chunk) {
+    const uint32_t end = std::min(count, c + chunk);
+    RejectedList rejected;
+    uint32_t l = c;
+    for (; end - l >= streams_per_step; l += streams_per_step)
+      triples_step(seed, stream, first, l, streams_per_step, out + 3 * std::size_t{l}, rejected);
+    if (l < end) {  // the last, partial step
+      double rest[3 * streams_per_step];
+      triples_step(seed, stream, first, l, static_cast<int>(end - l), rest, rejected);
+      std::copy_n(rest, 3 * (end - l), out + 3 * std::size_t{l});
     }
+    complete_rejected(seed, stream, first, rejected, out);
   }
 }
 #endif

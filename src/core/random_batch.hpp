@@ -1,16 +1,17 @@
 #pragma once
-// Batched normal deviates for the Brownian redraws: the first three normals of many streams
-// (seed, stream, substream = particle id) at once, bitwise equal to three RandomStream::normal()
-// calls on each stream (random.hpp). The Philox blocks of eight streams are computed in the lanes
-// of vector registers (integer arithmetic: the same bits on every instruction set); the
-// ziggurat's fast path then takes the words; a stream whose first three words are not all
-// accepted by the fast path (about 4.5 % of them) is drawn again by RandomStream itself.
+// Batched normal deviates for the Brownian redraws: the normal triples of many streams (seed,
+// stream, substream = particle id) at once, bitwise equal to normal_triple() (random.hpp, which
+// documents the layout: one Philox block per triple). The Philox blocks of eight streams are
+// computed in the lanes of vector registers (integer arithmetic: the same bits on every
+// instruction set); the ziggurat's fast path then takes the words; a stream with a first trial
+// the fast path rejects (about 4.4 % of them) is completed by normal_triple() itself after the
+// vector work, from its blocks 0 and 1 (block 1 computed in vector lanes as well).
 #include <cstdint>
 #include <vector>
 
 namespace edbd {
 
-// out[3 l + k] = normal k (k = 0, 1, 2) of RandomStream(seed, stream, first + l), l < count.
+// out[3 l + k] = normal k (k = 0, 1, 2) of normal_triple(seed, stream, first + l), l < count.
 using NormalTriplesKernel = void (*)(uint64_t seed, uint64_t stream, uint32_t first,
                                      uint32_t count, double* out);
 struct NormalTriplesVariant {

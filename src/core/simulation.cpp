@@ -246,8 +246,9 @@ void Simulation::advance_rotation(uint32_t i, Quat& q, Vec3& w, uint64_t& epoch,
          boundary = static_cast<double>(epoch + 1) * dt_r) {
       rotate_free(q, w, boundary - from);
       ++epoch;
-      RandomStream rng(options_.seed, make_stream_id(RandomPurpose::rotational_redraw, epoch), i);
-      for (int k = 0; k < 3; ++k) w[k] = width * rng.normal();
+      double z[3];
+      normal_triple(options_.seed, make_stream_id(RandomPurpose::rotational_redraw, epoch), i, z);
+      for (int k = 0; k < 3; ++k) w[k] = width * z[k];
       from = boundary;
     }
   }

@@ -1,5 +1,5 @@
 // Tests of src/core/random.hpp: Philox4x32-10 known answers, stream layout and determinism,
-// and statistical checks of uniform() and normal().
+// and statistical checks of uniform(), normal() and normal_triple().
 //
 // All statistical tests use fixed seeds, so each one either always passes or always fails;
 // the tolerances are 4 standard errors (two-sided probability 6.3e-5 for a correct generator)
@@ -13,6 +13,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <set>
 #include <string_view>
 #include <utility>
@@ -41,6 +43,23 @@ double ks_statistic_normal(std::vector<double>& x) {
   }
   return d;
 }
+
+// The engine's normals (the Brownian redraws): normal_triple() of substreams 0 .. 999 of redraw
+// events 0, 1, 2, ..., three values each, in order.
+struct TripleSource {
+  std::uint64_t seed;
+  RandomPurpose purpose;
+  long drawn = 0;
+  std::array<double, 3> z{};
+  double operator()() {
+    const long triple = drawn / 3;
+    const long k = drawn++ % 3;
+    if (k == 0)
+      normal_triple(seed, make_stream_id(purpose, static_cast<std::uint64_t>(triple / 1000)),
+                    static_cast<std::uint32_t>(triple % 1000), z.data());
+    return z[k];
+  }
+};
 
 // Raw moments about zero, sum_i x_i^p / n for p = 1..4.
 struct Moments {
@@ -171,6 +190,19 @@ TEST_CASE("random: streams are deterministic and distinct streams differ") {
   for (int i = 0; i < 101; ++i) CHECK(s.normal() == t.normal());
   for (int i = 0; i < 10; ++i) CHECK(s.uniform() == t.uniform());
 
+  // A stream from a later first block is the tail of the whole stream, also when given that
+  // block's words (the batched normal triples start their streams at block 1 that way).
+  for (const std::uint32_t first : {1u, 2u, 7u}) {
+    RandomStream whole(test_seed, stream, 9), from(test_seed, stream, 9, first),
+        given(test_seed, stream, 9, first, random_block(test_seed, stream, 9, first));
+    for (std::uint32_t j = 0; j < 4 * first; ++j) (void)whole.next_u32();
+    for (int i = 0; i < 50; ++i) {
+      const std::uint64_t w = whole.next_u64();
+      CHECK(from.next_u64() == w);
+      CHECK(given.next_u64() == w);
+    }
+  }
+
   // Normal draws of neighbouring substreams (particles) are uncorrelated: |r| < 4/sqrt(n).
   constexpr int m = 100000;
   RandomStream p0(test_seed, stream, 0), p1(test_seed, stream, 1);
@@ -229,34 +261,40 @@ struct ZigguratReference {
   long fast = 0, tail = 0, wedge_accept = 0, wedge_reject = 0;
 
   double next() {
-    const auto& t = ziggurat_tables;
     for (;;) {
       const std::uint64_t u = w.next_u64();
       const int i = static_cast<int>(u & 0xFF);
-      const bool negative = (u >> 8) & 1;
-      const double x = static_cast<double>(u >> 11) * 0x1p-53 * t.x[i];
-      auto sign = [&](double z) { return negative ? -z : z; };
-      if (x < t.x[i + 1]) {
-        ++fast;
-        return sign(x);
-      }
-      if (i == 0) {
-        ++tail;
-        const double r = ziggurat_detail::r;
-        double a, b;
-        do {
-          a = -std::log(static_cast<double>((w.next_u64() >> 11) + 1) * 0x1p-53) / r;
-          b = -std::log(static_cast<double>((w.next_u64() >> 11) + 1) * 0x1p-53);
-        } while (!(2.0 * b > a * a));
-        return sign(r + a);
-      }
-      const double y = t.f[i] + static_cast<double>(w.next_u64() >> 11) * 0x1p-53 * (t.f[i + 1] - t.f[i]);
-      if (y < std::exp(-0.5 * x * x)) {
-        ++wedge_accept;
-        return sign(x);
-      }
-      ++wedge_reject;
+      if (const auto z = trial(i, (u >> 8) & 1, static_cast<double>(u >> 11) * 0x1p-53 * ziggurat_tables.x[i]))
+        return *z;
     }
+  }
+
+  // One trial in layer i with candidate x >= 0: the signed value if accepted; the tail and the
+  // wedge test draw from w.
+  std::optional<double> trial(int i, bool negative, double x) {
+    const auto& t = ziggurat_tables;
+    auto sign = [&](double z) { return negative ? -z : z; };
+    if (x < t.x[i + 1]) {
+      ++fast;
+      return sign(x);
+    }
+    if (i == 0) {
+      ++tail;
+      const double r = ziggurat_detail::r;
+      double a, b;
+      do {
+        a = -std::log(static_cast<double>((w.next_u64() >> 11) + 1) * 0x1p-53) / r;
+        b = -std::log(static_cast<double>((w.next_u64() >> 11) + 1) * 0x1p-53);
+      } while (!(2.0 * b > a * a));
+      return sign(r + a);
+    }
+    const double y = t.f[i] + static_cast<double>(w.next_u64() >> 11) * 0x1p-53 * (t.f[i + 1] - t.f[i]);
+    if (y < std::exp(-0.5 * x * x)) {
+      ++wedge_accept;
+      return sign(x);
+    }
+    ++wedge_reject;
+    return std::nullopt;
   }
 };
 
@@ -305,6 +343,52 @@ TEST_CASE("random: normal() is the documented ziggurat on the stream's words") {
   const std::array<double, 6> golden{0x1.17308d804f1f1p-1,  0x1.0faf6ed8b13e4p+0,  -0x1.4180363243f53p+0,
                                      -0x1.97c3a7364e8fdp-3, -0x1.3bd84b50797e5p-2, 0x1.e499ee349f3ddp-1};
   for (double z : golden) CHECK(g.normal() == z);
+}
+
+TEST_CASE("random: normal_triple() is the documented one-block layout") {
+  // 3e5 triples of 300 events x 1000 particles, bit-identical to the layout of random.hpp written
+  // out: block 0 of the stream, normal k's first trial in layer b3 bits 8k..8k+7, sign b3 bit
+  // 24 + k, candidate b_k 2^-32 x_i; a rejected trial continues on the words from block 1 on.
+  const auto& t = ziggurat_tables;
+  long first_fast = 0, first_trials = 0, slow_triples = 0;
+  for (std::uint64_t event = 0; event < 300; ++event)
+    for (std::uint32_t p = 0; p < 1000; ++p) {
+      const std::uint64_t stream = make_stream_id(RandomPurpose::rotational_redraw, event);
+      double got[3];
+      normal_triple(test_seed, stream, p, got);
+      const Words4 b = random_block(test_seed, stream, p, 0);
+      ZigguratReference ref{RandomStream(test_seed, stream, p, 1)};
+      for (int k = 0; k < 3; ++k) {
+        const int i = static_cast<int>((b[3] >> (8 * k)) & 0xFF);
+        const long fast_before = ref.fast;
+        const auto z = ref.trial(i, (b[3] >> (24 + k)) & 1, static_cast<double>(b[k]) * 0x1p-32 * t.x[i]);
+        first_fast += ref.fast - fast_before;
+        ++first_trials;
+        const double want = z ? *z : ref.next();
+        if (std::bit_cast<std::uint64_t>(got[k]) != std::bit_cast<std::uint64_t>(want)) {
+          INFO("event " << event << ", particle " << p << ", normal " << k << ": " << got[k] << " != " << want);
+          REQUIRE(false);
+        }
+      }
+      slow_triples += ref.tail + ref.wedge_accept + ref.wedge_reject > 0;
+    }
+  // The first trials took the fast path with the ziggurat's probability (4 SE), and the others
+  // ran: P(fast) = (1/256) sum_i x_{i+1}/x_i.
+  double p_fast = 0.0;
+  for (int i = 0; i < 256; ++i) p_fast += t.x[i + 1] / t.x[i] / 256.0;
+  const double n = static_cast<double>(first_trials);
+  INFO(first_fast << " of " << first_trials << " first trials fast, " << slow_triples << " triples slow");
+  CHECK(std::abs(first_fast - p_fast * n) < 4.0 * std::sqrt(n * p_fast * (1.0 - p_fast)));
+  CHECK(slow_triples > 10000);  // about 4.5 % of 3e5
+
+  // Reproducibility contract: the first triples of one redraw event, exactly.
+  const std::uint64_t stream = make_stream_id(RandomPurpose::translational_redraw, 1);
+  std::array<double, 6> first{};
+  normal_triple(0x0123456789ABCDEFull, stream, 0, first.data());
+  normal_triple(0x0123456789ABCDEFull, stream, 1, first.data() + 3);
+  const std::array<double, 6> golden{0x1.d12dec52ff7a6p-2,  0x1.64ce00ef38dc5p-2, 0x1.2446598226067p+1,
+                                     -0x1.eb3af393aa796p-2, 0x1.9ae2b2fa4a911p-5, 0x1.1447782150fe9p-3};
+  for (std::size_t j = 0; j < first.size(); ++j) CHECK(first[j] == golden[j]);
 }
 
 TEST_CASE("random: uniform() lies in (0,1) with mean 1/2 and variance 1/12") {
@@ -371,7 +455,7 @@ TEST_CASE("random: normal() has mean 0, variance 1, skewness 0 and fourth moment
     RandomStream s(test_seed, make_stream_id(RandomPurpose::translational_redraw, 7), 11);
     check(raw_moments(n, [&](int) { return s.normal(); }));
   }
-  SECTION("many short streams, 3 normals each (engine usage)") {
+  SECTION("many short streams, 3 normal() each") {
     check(raw_moments(n, [&](int i) {
       const int event = i / 3;
       RandomStream s(test_seed, make_stream_id(RandomPurpose::translational_redraw, event), event % 1000);
@@ -379,6 +463,10 @@ TEST_CASE("random: normal() has mean 0, variance 1, skewness 0 and fourth moment
       for (int k = 0; k <= i % 3; ++k) z = s.normal();
       return z;
     }));
+  }
+  SECTION("normal_triple() of many streams (engine usage)") {
+    TripleSource triples{test_seed, RandomPurpose::translational_redraw};
+    check(raw_moments(n, [&](int) { return triples(); }));
   }
 }
 
@@ -388,8 +476,14 @@ TEST_CASE("random: normal() passes a Kolmogorov-Smirnov test against the N(0,1) 
   constexpr int n = 1000000;
   const double critical = 1.9495 / std::sqrt(static_cast<double>(n));
   std::vector<double> x(n), shifted(n);
-  RandomStream s(test_seed, make_stream_id(RandomPurpose::initial_velocities, 0), 0);
-  for (int i = 0; i < n; ++i) x[i] = s.normal();
+  SECTION("one long stream") {
+    RandomStream s(test_seed, make_stream_id(RandomPurpose::initial_velocities, 0), 0);
+    for (int i = 0; i < n; ++i) x[i] = s.normal();
+  }
+  SECTION("normal_triple() of many streams (engine usage)") {
+    TripleSource triples{test_seed, RandomPurpose::rotational_redraw};
+    for (int i = 0; i < n; ++i) x[i] = triples();
+  }
   for (int i = 0; i < n; ++i) shifted[i] = x[i] + 0.008;  // a 0.008 sigma shift gives D ~ 0.0032 > 0.0019
 
   const double d_stream = ks_statistic_normal(x);
@@ -400,10 +494,14 @@ TEST_CASE("random: normal() passes a Kolmogorov-Smirnov test against the N(0,1) 
 }
 
 TEST_CASE("random: normal() has the N(0,1) tail probabilities and bin frequencies over 1e7 draws") {
-  // One stream of n = 1e7 values.
+  // n = 1e7 values of one stream, and of normal triples.
   constexpr long n = 10000000;
   const double r = ziggurat_detail::r;
   RandomStream s(test_seed, make_stream_id(RandomPurpose::analysis, 3), 1);
+  TripleSource triples{test_seed, RandomPurpose::analysis};
+  std::function<double()> draw;
+  SECTION("one long stream") { draw = [&] { return s.normal(); }; }
+  SECTION("normal_triple() of many streams (engine usage)") { draw = std::ref(triples); }
 
   // 100 equiprobable bins of the N(0,1) CDF: edges q_j = Phi^-1(j/100) by bisection on normal_cdf.
   constexpr int bins = 100;
@@ -422,7 +520,7 @@ TEST_CASE("random: normal() has the N(0,1) tail probabilities and bin frequencie
   std::array<long, 5> beyond{};
   std::vector<double> tail;  // |z| - r for |z| > r (the tail branch)
   for (long i = 0; i < n; ++i) {
-    const double z = s.normal();
+    const double z = draw();
     ++count[std::upper_bound(edge.begin(), edge.end(), z) - edge.begin()];
     const double a = std::abs(z);
     for (std::size_t c = 0; c < cut.size(); ++c) beyond[c] += (a > cut[c]);
