@@ -30,24 +30,37 @@ void normal_triples_scalar(uint64_t seed, uint64_t stream, uint32_t first, uint3
 constexpr int sets = 4;
 constexpr uint32_t streams_per_step = 4 * sets;
 
-// philox4x32-10 (random.hpp) of 4 x sets counters at once, c[set][word]; common key. One
-// round: hi:lo = M0 c0 and M1 c2 (64-bit lanes), then c0 = hi(M1 c2) ^ c1 ^ k0, c1 = lo(M1 c2),
-// c2 = hi(M0 c0) ^ c3 ^ k1, c3 = lo(M0 c0).
-EDBD_AVX2 void philox4(__m256i (&c)[sets][4], uint64_t seed) {
-  const __m256i m0 = _mm256_set1_epi64x(philox_detail::M0);
-  const __m256i m1 = _mm256_set1_epi64x(philox_detail::M1);
+// The ten round keys of philox4x32-10 for a seed, key + r (W0, W1), broadcast: computed once per
+// batch (per step, the broadcasts cost about a tenth of the kernel).
+struct RoundKeys {
+  __m256i k[10][2];
+};
+EDBD_AVX2 RoundKeys round_keys(uint64_t seed) {
+  RoundKeys keys;
   uint32_t k0 = static_cast<uint32_t>(seed), k1 = static_cast<uint32_t>(seed >> 32);
-  for (int r = 0; r < 10; ++r) {
-    for (auto& w : c) {
-      const __m256i p0 = _mm256_mul_epu32(w[0], m0), p1 = _mm256_mul_epu32(w[2], m1);
-      w[0] = _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p1, 32), w[1]), _mm256_set1_epi64x(k0));
-      w[2] = _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p0, 32), w[3]), _mm256_set1_epi64x(k1));
-      w[1] = p1;
-      w[3] = p0;
-    }
+  for (auto& k : keys.k) {
+    k[0] = _mm256_set1_epi64x(k0);
+    k[1] = _mm256_set1_epi64x(k1);
     k0 += philox_detail::W0;
     k1 += philox_detail::W1;
   }
+  return keys;
+}
+
+// philox4x32-10 (random.hpp) of 4 x sets counters at once, c[set][word]; common key. One
+// round: hi:lo = M0 c0 and M1 c2 (64-bit lanes), then c0 = hi(M1 c2) ^ c1 ^ k0, c1 = lo(M1 c2),
+// c2 = hi(M0 c0) ^ c3 ^ k1, c3 = lo(M0 c0).
+EDBD_AVX2 void philox4(__m256i (&c)[sets][4], const RoundKeys& keys) {
+  const __m256i m0 = _mm256_set1_epi64x(philox_detail::M0);
+  const __m256i m1 = _mm256_set1_epi64x(philox_detail::M1);
+  for (const auto& k : keys.k)
+    for (auto& w : c) {
+      const __m256i p0 = _mm256_mul_epu32(w[0], m0), p1 = _mm256_mul_epu32(w[2], m1);
+      w[0] = _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p1, 32), w[1]), k[0]);
+      w[2] = _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p0, 32), w[3]), k[1]);
+      w[1] = p1;
+      w[3] = p0;
+    }
 }
 
 // The first trial of normal k of four triples (random.hpp, normal triples) by normal(u)'s fast
@@ -120,8 +133,8 @@ EDBD_AVX2 void triples4(uint32_t index, int lanes, const __m256i (&b)[4], double
 
 // The triples of streams index, ..., index + streams_per_step - 1 of the batch (substreams
 // first + index, ...) into o, as triples4.
-EDBD_AVX2 void triples_step(uint64_t seed, uint64_t stream, uint32_t first, uint32_t index, int lanes, double* o,
-                            RejectedList& rejected) {
+EDBD_AVX2 void triples_step(const RoundKeys& keys, uint64_t stream, uint32_t first, uint32_t index, int lanes,
+                            double* o, RejectedList& rejected) {
   __m256i b[sets][4];
   for (int s = 0; s < sets; ++s) {
     const auto f = static_cast<long long>(first + index + 4 * static_cast<uint32_t>(s));
@@ -130,14 +143,14 @@ EDBD_AVX2 void triples_step(uint64_t seed, uint64_t stream, uint32_t first, uint
     b[s][2] = _mm256_set1_epi64x(static_cast<uint32_t>(stream));
     b[s][3] = _mm256_set1_epi64x(static_cast<uint32_t>(stream >> 32));
   }
-  philox4(b, seed);
+  philox4(b, keys);
   for (int s = 0; s < sets; ++s) triples4(index + 4 * static_cast<uint32_t>(s), lanes - 4 * s, b[s], o + 12 * s, rejected);
 }
 
 // normal_triple() of the rejected streams into out, from their blocks 0 and 1, streams_per_step
 // blocks 1 at a time.
-EDBD_AVX2 void complete_rejected(uint64_t seed, uint64_t stream, uint32_t first, const RejectedList& rejected,
-                                 double* out) {
+EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t stream, uint32_t first,
+                                 const RejectedList& rejected, double* out) {
   for (int j0 = 0; j0 < rejected.size; j0 += static_cast<int>(streams_per_step)) {
     const auto item = [&](int j) { return rejected.item[std::min(j, rejected.size - 1)]; };
     __m256i b[sets][4];
@@ -149,7 +162,7 @@ EDBD_AVX2 void complete_rejected(uint64_t seed, uint64_t stream, uint32_t first,
       b[s][2] = _mm256_set1_epi64x(static_cast<uint32_t>(stream));
       b[s][3] = _mm256_set1_epi64x(static_cast<uint32_t>(stream >> 32));
     }
-    philox4(b, seed);
+    philox4(b, keys);
     alignas(32) uint64_t word[sets][4][4];
     for (int s = 0; s < sets; ++s)
       for (int w = 0; w < 4; ++w) _mm256_store_si256(reinterpret_cast<__m256i*>(word[s][w]), b[s][w]);
@@ -167,18 +180,19 @@ EDBD_AVX2 void complete_rejected(uint64_t seed, uint64_t stream, uint32_t first,
 __attribute__((target("avx2"))) void normal_triples_avx2(uint64_t seed, uint64_t stream, uint32_t first,
                                                          uint32_t count, double* out) {
   static_assert(chunk % streams_per_step == 0);
+  const RoundKeys keys = round_keys(seed);
   for (uint32_t c = 0; c < count; c += chunk) {
     const uint32_t end = std::min(count, c + chunk);
     RejectedList rejected;
     uint32_t l = c;
     for (; end - l >= streams_per_step; l += streams_per_step)
-      triples_step(seed, stream, first, l, streams_per_step, out + 3 * std::size_t{l}, rejected);
+      triples_step(keys, stream, first, l, streams_per_step, out + 3 * std::size_t{l}, rejected);
     if (l < end) {  // the last, partial step
       double rest[3 * streams_per_step];
-      triples_step(seed, stream, first, l, static_cast<int>(end - l), rest, rejected);
+      triples_step(keys, stream, first, l, static_cast<int>(end - l), rest, rejected);
       std::copy_n(rest, 3 * (end - l), out + 3 * std::size_t{l});
     }
-    complete_rejected(seed, stream, first, rejected, out);
+    complete_rejected(seed, keys, stream, first, rejected, out);
   }
 }
 #endif
