@@ -13,15 +13,6 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# Program version for provenance: git describe, falling back to the project version.
-execute_process(COMMAND git describe --tags --always --dirty
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE EDBD_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT EDBD_GIT_DESCRIBE)
-  set(EDBD_GIT_DESCRIBE "${PROJECT_VERSION}")
-endif()
-
 add_subdirectory(src)
 add_subdirectory(bench)
 

@@ -9,8 +9,17 @@ add_library(edbd_core STATIC ${EDBD_CORE_SOURCES})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/contact_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(edbd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(edbd_core PUBLIC Eigen3::Eigen)
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/core/version.hpp.in
-               ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.hpp @ONLY)
+# The program version for provenance (core/version.hpp), written again at every build
+# (core/write_version.cmake: git describe, else the project version).
+set(EDBD_VERSION_ARGS -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFALLBACK=${PROJECT_VERSION}
+    -DIN=${CMAKE_CURRENT_SOURCE_DIR}/core/version.hpp.in
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.hpp)
+execute_process(COMMAND ${CMAKE_COMMAND} ${EDBD_VERSION_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/core/write_version.cmake)
+add_custom_target(edbd_version
+                  COMMAND ${CMAKE_COMMAND} ${EDBD_VERSION_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/core/write_version.cmake
+                  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.hpp
+                  COMMENT "Program version (git describe)")
+add_dependencies(edbd_core edbd_version)
 target_include_directories(edbd_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # Layer 1: the time-stepping Brownian dynamics engine (no I/O), beside the event-driven engine and
