@@ -96,6 +96,7 @@ void Simulation::initialise_redraws() {
   if (std::isfinite(options_.translational_redraw_interval) || !spin_epoch_.empty())
     redraw_normals_.assign(3 * size(), 0.0);
   if (spin_epoch_.empty()) return;
+  bath_inertia_ = inertia_.per_particle();
   // Rotational redraws are executed for all particles at once at each k dt_r (bit for bit what
   // each particle's lazy advance would do); a particle lagging behind (possible only in a
   // checkpoint of an older version) catches up lazily at the first one.
@@ -109,7 +110,7 @@ void Simulation::take_particles(ParticleState&& s) {
   for (std::size_t i = 0; i < n; ++i) kin_[i] = {s.position[i], s.local_time[i], s.velocity[i], s.radius[i]};
   image_ = std::move(s.image);
   mass_ = ParticleProperty(std::move(s.mass));
-  inertia_ = std::move(s.inertia);
+  inertia_ = ParticleProperty(std::move(s.inertia));
   spin_ = std::move(s.spin);
   orientation_ = std::move(s.orientation);
   s = ParticleState{};  // its copies are not needed any more: free them before the lists grow
@@ -125,7 +126,7 @@ ParticleState Simulation::lazy_state() const {
     s.local_time[i] = kin_[i].local_time;
     s.radius[i] = kin_[i].radius;
   }
-  s.image = image_, s.mass = mass_.per_particle(), s.inertia = inertia_, s.spin = spin_, s.orientation = orientation_;
+  s.image = image_, s.mass = mass_.per_particle(), s.inertia = inertia_.per_particle(), s.spin = spin_, s.orientation = orientation_;
   return s;
 }
 
@@ -453,7 +454,7 @@ void Simulation::translational_redraw() {
   if (spins_change_) {  // free flight and rotation in vector lanes (no rotational redraw is due)
     const bool bath = !spin_epoch_.empty();
     sweep_free_motion({kin_.data(), orientation_.data(), spin_.data(), bath ? spin_epoch_.data() : nullptr,
-                       inertia_.data(), nullptr, options_.kT, now_, next_spin_redraw_ - 1},
+                       nullptr, nullptr, options_.kT, now_, next_spin_redraw_ - 1},
                       n);
   }
   for (uint32_t i = 0; i < n; ++i) advance(i, now_);  // the rest (positions only, or lagging)
@@ -478,7 +479,7 @@ void Simulation::rotational_redraw() {
   normal_triples(options_.seed, make_stream_id(RandomPurpose::rotational_redraw, index), 0, n,
                  redraw_normals_.data());
   sweep_spin_redraw({kin_.data(), orientation_.data(), spin_.data(), spin_epoch_.data(),
-                     inertia_.data(), redraw_normals_.data(), options_.kT, now_, index},
+                     bath_inertia_.data(), redraw_normals_.data(), options_.kT, now_, index},
                     n);
   for (uint32_t i = 0; i < n; ++i)
     if (spin_epoch_[i] < index) advance(i, now_);  // lagging (see initialise_redraws)
@@ -615,7 +616,8 @@ double Simulation::min_separation_ratio() const {
 
 std::size_t Simulation::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(redraw_normals_) + bytes(kin_) + bytes(image_) + mass_.memory_bytes() + bytes(inertia_) + bytes(spin_) +
+  return bytes(redraw_normals_) + bytes(kin_) + bytes(image_) + mass_.memory_bytes() + inertia_.memory_bytes() +
+         bytes(bath_inertia_) + bytes(spin_) +
          bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) +
          neighbours_.memory_bytes() + bytes(event_time_) + bytes(event_partner_) +
          bytes(partner_count_) + bytes(collision_count_) + bytes(last_collision_) +

@@ -161,7 +161,9 @@ class Simulation {
   std::vector<Kinematics> kin_;
   std::vector<std::array<int32_t, 3>> image_;  // box crossings, for unwrapped positions
   ParticleProperty mass_;                     // one value where all masses are equal
-  std::vector<double> inertia_;               // per particle: the spin sweep loads it in lanes
+  ParticleProperty inertia_;                  // one value where all moments of inertia are equal
+  std::vector<double> bath_inertia_;          // per particle, only with a rotational bath (its sweep
+                                              // loads I in vector lanes)
   std::vector<Vec3> spin_;                    // at local time
   std::vector<Quat> orientation_;             // at local time (or orientation_reference_)
   Box box_;
