@@ -108,7 +108,7 @@ void Simulation::take_particles(ParticleState&& s) {
   const std::size_t n = s.size();
   kin_.resize(n);
   for (std::size_t i = 0; i < n; ++i) kin_[i] = {s.position[i], s.local_time[i], s.velocity[i], s.radius[i]};
-  image_ = std::move(s.image);
+  image_ = ImageCounters(s.image);
   mass_ = ParticleProperty(std::move(s.mass));
   inertia_ = ParticleProperty(std::move(s.inertia));
   spin_ = std::move(s.spin);
@@ -126,7 +126,7 @@ ParticleState Simulation::lazy_state() const {
     s.local_time[i] = kin_[i].local_time;
     s.radius[i] = kin_[i].radius;
   }
-  s.image = image_, s.mass = mass_.per_particle(), s.inertia = inertia_.per_particle(), s.spin = spin_, s.orientation = orientation_;
+  s.image = image_.per_particle(), s.mass = mass_.per_particle(), s.inertia = inertia_.per_particle(), s.spin = spin_, s.orientation = orientation_;
   return s;
 }
 
@@ -304,9 +304,9 @@ void Simulation::rebuild_list(uint32_t i) {
   // i is at now_; fold it into the box (its centre must be folded for the cell list).
   Vec3& r = kin_[i].position;
   for (int k = 0; k < 3; ++k) {
-    if (r[k] >= box_.edge) r[k] -= box_.edge, ++image_[i][k];
-    if (r[k] < 0.0) r[k] += box_.edge, --image_[i][k];
-    if (r[k] >= box_.edge) r[k] = 0.0, ++image_[i][k];  // -ulp + L rounded up to L
+    if (r[k] >= box_.edge) r[k] -= box_.edge, image_.cross(i, k, +1);
+    if (r[k] < 0.0) r[k] += box_.edge, image_.cross(i, k, -1);
+    if (r[k] >= box_.edge) r[k] = 0.0, image_.cross(i, k, +1);  // -ulp + L rounded up to L
   }
   list_centre_[i] = r;
   neighbours_.unlink_all(i);
@@ -544,7 +544,7 @@ Vec3 Simulation::position(uint32_t i) const {
 }
 
 Vec3 Simulation::unwrapped_position(uint32_t i) const {
-  const auto& img = image_[i];
+  const ImageCounters::Image img = image_[i];
   const Kinematics& k = kin_[i];
   return k.position + k.velocity * (now_ - k.local_time) +
          box_.edge * Vec3(img[0], img[1], img[2]);
@@ -616,7 +616,7 @@ double Simulation::min_separation_ratio() const {
 
 std::size_t Simulation::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(redraw_normals_) + bytes(kin_) + bytes(image_) + mass_.memory_bytes() + inertia_.memory_bytes() +
+  return bytes(redraw_normals_) + bytes(kin_) + image_.memory_bytes() + mass_.memory_bytes() + inertia_.memory_bytes() +
          bytes(bath_inertia_) + bytes(spin_) +
          bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) +
          neighbours_.memory_bytes() + bytes(event_time_) + bytes(event_partner_) +

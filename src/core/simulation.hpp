@@ -31,6 +31,7 @@
 #include "core/collision_rules.hpp"
 #include "core/contact_kernel.hpp"
 #include "core/event_calendar.hpp"
+#include "core/image_counters.hpp"
 #include "core/neighbour_lists.hpp"
 #include "core/particle_property.hpp"
 #include "core/particles.hpp"
@@ -159,7 +160,7 @@ class Simulation {
 
   // Particle data: the hot record (contact_kernel.hpp) and, apart, what events rarely read.
   std::vector<Kinematics> kin_;
-  std::vector<std::array<int32_t, 3>> image_;  // box crossings, for unwrapped positions
+  ImageCounters image_;                       // box crossings, for unwrapped positions
   ParticleProperty mass_;                     // one value where all masses are equal
   ParticleProperty inertia_;                  // one value where all moments of inertia are equal
   std::vector<double> bath_inertia_;          // per particle, only with a rotational bath (its sweep
