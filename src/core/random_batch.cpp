@@ -111,6 +111,14 @@ struct RejectedList {
   int size = 0;
 };
 
+// Counters (block, substream, stream) of four streams, one per 64-bit lane, in c[0 .. 3].
+EDBD_AVX2 void set_counters(__m256i (&c)[4], __m256i block, __m256i substream, uint64_t stream) {
+  c[0] = block;
+  c[1] = substream;  // its low half
+  c[2] = _mm256_set1_epi64x(static_cast<uint32_t>(stream));
+  c[3] = _mm256_set1_epi64x(static_cast<uint32_t>(stream >> 32));
+}
+
 // Four triples of streams index, ..., index + 3 of the batch into o[0 .. 11] from their blocks 0
 // (b, the streams in the lanes) by the fast path of the three first trials; the streams among the
 // first `lanes` with a rejected trial go to `rejected` (the others are discarded).
@@ -138,10 +146,8 @@ EDBD_AVX2 void triples_step(const RoundKeys& keys, uint64_t stream, uint32_t fir
   __m256i b[sets][4];
   for (int s = 0; s < sets; ++s) {
     const auto f = static_cast<long long>(first + index + 4 * static_cast<uint32_t>(s));
-    b[s][0] = _mm256_setzero_si256();  // block 0
-    b[s][1] = _mm256_add_epi64(_mm256_set1_epi64x(f), _mm256_set_epi64x(3, 2, 1, 0));  // substream (its low half)
-    b[s][2] = _mm256_set1_epi64x(static_cast<uint32_t>(stream));
-    b[s][3] = _mm256_set1_epi64x(static_cast<uint32_t>(stream >> 32));
+    set_counters(b[s], _mm256_setzero_si256(), _mm256_add_epi64(_mm256_set1_epi64x(f), _mm256_set_epi64x(3, 2, 1, 0)),
+                 stream);  // block 0
   }
   philox4(b, keys);
   for (int s = 0; s < sets; ++s) triples4(index + 4 * static_cast<uint32_t>(s), lanes - 4 * s, b[s], o + 12 * s, rejected);
@@ -156,11 +162,10 @@ EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t 
     __m256i b[sets][4];
     for (int s = 0; s < sets; ++s) {
       const int j = j0 + 4 * s;
-      b[s][0] = _mm256_set1_epi64x(1);  // block 1
-      b[s][1] = _mm256_set_epi64x(first + item(j + 3).index, first + item(j + 2).index, first + item(j + 1).index,
-                                  first + item(j).index);
-      b[s][2] = _mm256_set1_epi64x(static_cast<uint32_t>(stream));
-      b[s][3] = _mm256_set1_epi64x(static_cast<uint32_t>(stream >> 32));
+      set_counters(b[s], _mm256_set1_epi64x(1),
+                   _mm256_set_epi64x(first + item(j + 3).index, first + item(j + 2).index, first + item(j + 1).index,
+                                     first + item(j).index),
+                   stream);  // block 1
     }
     philox4(b, keys);
     alignas(32) uint64_t word[sets][4][4];

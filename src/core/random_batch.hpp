@@ -1,9 +1,9 @@
 #pragma once
 // Batched normal deviates for the Brownian redraws: the normal triples of many streams (seed,
 // stream, substream = particle id) at once, bitwise equal to normal_triple() (random.hpp, which
-// documents the layout: one Philox block per triple). The Philox blocks of eight streams are
-// computed in the lanes of vector registers (integer arithmetic: the same bits on every
-// instruction set); the ziggurat's fast path then takes the words; a stream with a first trial
+// documents the layout: one Philox block per triple). The Philox blocks of sixteen streams per
+// step are computed in the lanes of vector registers, four streams per vector in 64-bit lanes
+// (integer arithmetic: the same bits on every instruction set); the ziggurat's fast path then takes the words; a stream with a first trial
 // the fast path rejects (about 4.4 % of them) is completed by normal_triple() itself after the
 // vector work, from its blocks 0 and 1 (block 1 computed in vector lanes as well).
 #include <cstdint>
