@@ -86,6 +86,38 @@ uint32_t contacts_before_at_now_sse2(const Kinematics* kin, const uint32_t* ids,
   return keep_before(all, 0, count, deadline, hit, tau, 0);
 }
 
+// near_candidates' test of one pair, float ops in the order of the AVX2 variant: false when it
+// cannot touch before the records' deadline.
+inline float image_distance(float a, float b, float edge) {
+  const float d = std::fabs(a - b), e = std::fabs(d - edge);
+  return e < d ? e : d;
+}
+inline bool near_keeps(const NearRecord& p, const NearRecord& q, float edge) {
+  const float mx = image_distance(p.x, q.x, edge), my = image_distance(p.y, q.y, edge),
+              mz = image_distance(p.z, q.z, edge), r = p.reach + q.reach;
+  return !((mx * mx + my * my) + mz * mz > r * r);
+}
+
+NearCandidates near_candidates_sse2(const NearRecord* near, const uint32_t* ids, uint32_t count, uint32_t self,
+                                    float edge, uint32_t* kept_self, uint32_t* kept) {
+  NearCandidates c{0, 0};
+  for (uint32_t k = 0; k < count; ++k) {
+    const uint32_t j = ids[k];
+    if (j <= self) continue;
+    ++c.considered;
+    if (near_keeps(near[self], near[j], edge)) kept_self[c.kept] = self, kept[c.kept++] = j;
+  }
+  return c;
+}
+
+void pair_times_at_now_sse2(const Kinematics* kin, const uint32_t* first, const uint32_t* second, uint32_t count,
+                            double box_edge, double* tau) {
+  for (uint32_t k = 0; k < count; ++k) {
+    const Kinematics& p = kin[first[k]];
+    contact_times_body<true>(kin, second + k, 1, {p.position, p.velocity, p.radius, p.local_time, box_edge}, tau + k);
+  }
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #define EDBD_HAVE_AVX2_VARIANT 1
 #define EDBD_AVX2 __attribute__((target("avx2"), always_inline)) inline
@@ -106,41 +138,55 @@ EDBD_AVX2 void transpose_avx2(const __m256d (&r)[4], __m256d& c0, __m256d& c1, _
   c1 = _mm256_permute2f128_pd(t1, t3, 0x20), c3 = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
-// The pair quadratic of four candidates q[0..3] (predict_collision's b = dr.dv, c = |dr|^2 -
-// sigma^2, and |dv|^2, one per lane): their records are loaded whole (two 32-byte halves each)
-// and transposed into (x0..x3), (y0..y3), ...; then the operations of contact_times_body, in its
-// order, on four lanes.
-struct QuadraticBlock {
-  __m256d b, c, speed2;
+// The columns of four records q[0..3] (x0..x3, y0..y3, ...): loaded whole (two 32-byte halves
+// each) and transposed; or a probe broadcast.
+struct RecordLanes {
+  __m256d x, y, z, t, vx, vy, vz, a;
 };
-template <bool all_at_now>
-EDBD_AVX2 QuadraticBlock quadratic_block_avx2(const Kinematics* const (&q)[4], const ContactProbe& p) {
-  const __m256d edge = _mm256_set1_pd(p.box_edge), half = _mm256_set1_pd(0.5 * p.box_edge);
-  const __m256d minus_half = _mm256_set1_pd(-(0.5 * p.box_edge));
+EDBD_AVX2 RecordLanes record_lanes(const Kinematics* const (&q)[4]) {
   __m256d lo[4], hi[4];
   for (int l = 0; l < 4; ++l) {
     lo[l] = _mm256_load_pd(&q[l]->position.x());  // x, y, z, local time
     hi[l] = _mm256_load_pd(&q[l]->velocity.x());  // vx, vy, vz, radius
   }
-  __m256d px, py, pz, t, vx, vy, vz, a;
-  transpose_avx2(lo, px, py, pz, t);
-  transpose_avx2(hi, vx, vy, vz, a);
+  RecordLanes r;
+  transpose_avx2(lo, r.x, r.y, r.z, r.t);
+  transpose_avx2(hi, r.vx, r.vy, r.vz, r.a);
+  return r;
+}
+EDBD_AVX2 RecordLanes probe_lanes(const ContactProbe& p) {
+  return {_mm256_set1_pd(p.position.x()), _mm256_set1_pd(p.position.y()), _mm256_set1_pd(p.position.z()),
+          _mm256_set1_pd(p.now),          _mm256_set1_pd(p.velocity.x()), _mm256_set1_pd(p.velocity.y()),
+          _mm256_set1_pd(p.velocity.z()), _mm256_set1_pd(p.radius)};
+}
+
+// The pair quadratic of probes p and candidates q, lane by lane (predict_collision's b = dr.dv,
+// c = |dr|^2 - sigma^2, and |dv|^2): the operations of contact_times_body, in its order.
+struct QuadraticBlock {
+  __m256d b, c, speed2;
+};
+template <bool all_at_now>
+EDBD_AVX2 QuadraticBlock quadratic_block_avx2(RecordLanes q, const RecordLanes& p, double box_edge) {
+  const __m256d edge = _mm256_set1_pd(box_edge), half = _mm256_set1_pd(0.5 * box_edge);
+  const __m256d minus_half = _mm256_set1_pd(-(0.5 * box_edge));
   if constexpr (!all_at_now) {
-    const __m256d dt = _mm256_sub_pd(_mm256_set1_pd(p.now), t);
-    px = _mm256_add_pd(px, _mm256_mul_pd(vx, dt));
-    py = _mm256_add_pd(py, _mm256_mul_pd(vy, dt));
-    pz = _mm256_add_pd(pz, _mm256_mul_pd(vz, dt));
+    const __m256d dt = _mm256_sub_pd(p.t, q.t);
+    q.x = _mm256_add_pd(q.x, _mm256_mul_pd(q.vx, dt));
+    q.y = _mm256_add_pd(q.y, _mm256_mul_pd(q.vy, dt));
+    q.z = _mm256_add_pd(q.z, _mm256_mul_pd(q.vz, dt));
   }
-  const __m256d dx = nearby_image_avx2(_mm256_sub_pd(_mm256_set1_pd(p.position.x()), px), edge, half, minus_half);
-  const __m256d dy = nearby_image_avx2(_mm256_sub_pd(_mm256_set1_pd(p.position.y()), py), edge, half, minus_half);
-  const __m256d dz = nearby_image_avx2(_mm256_sub_pd(_mm256_set1_pd(p.position.z()), pz), edge, half, minus_half);
-  const __m256d ux = _mm256_sub_pd(_mm256_set1_pd(p.velocity.x()), vx);
-  const __m256d uy = _mm256_sub_pd(_mm256_set1_pd(p.velocity.y()), vy);
-  const __m256d uz = _mm256_sub_pd(_mm256_set1_pd(p.velocity.z()), vz);
-  const __m256d sigma = _mm256_add_pd(_mm256_set1_pd(p.radius), a);
+  const __m256d dx = nearby_image_avx2(_mm256_sub_pd(p.x, q.x), edge, half, minus_half);
+  const __m256d dy = nearby_image_avx2(_mm256_sub_pd(p.y, q.y), edge, half, minus_half);
+  const __m256d dz = nearby_image_avx2(_mm256_sub_pd(p.z, q.z), edge, half, minus_half);
+  const __m256d ux = _mm256_sub_pd(p.vx, q.vx), uy = _mm256_sub_pd(p.vy, q.vy), uz = _mm256_sub_pd(p.vz, q.vz);
+  const __m256d sigma = _mm256_add_pd(p.a, q.a);
   return {dot_avx2(dx, dy, dz, ux, uy, uz),
           _mm256_sub_pd(dot_avx2(dx, dy, dz, dx, dy, dz), _mm256_mul_pd(sigma, sigma)),
           dot_avx2(ux, uy, uz, ux, uy, uz)};
+}
+template <bool all_at_now>
+EDBD_AVX2 QuadraticBlock quadratic_block_avx2(const Kinematics* const (&q)[4], const ContactProbe& p) {
+  return quadratic_block_avx2<all_at_now>(record_lanes(q), probe_lanes(p), p.box_edge);
 }
 
 // predict_collision's time from the quadratic, lane by lane.
@@ -225,13 +271,79 @@ __attribute__((target("avx2"))) uint32_t contacts_before_at_now_avx2(const Kinem
   }
   return m;
 }
+
+__attribute__((target("avx2"))) void pair_times_at_now_avx2(const Kinematics* kin, const uint32_t* first,
+                                                            const uint32_t* second, uint32_t count, double box_edge,
+                                                            double* tau) {
+  for (uint32_t k = 0; k < count; k += 4) {
+    const Kinematics *p[4], *q[4];
+    block_records(kin, first, count, k, p);
+    block_records(kin, second, count, k, q);
+    _mm256_storeu_pd(tau + k, contact_times_avx2(quadratic_block_avx2<true>(record_lanes(q), record_lanes(p), box_edge)));
+  }
+}
+
+// near_keeps in 8 lanes: the 16-byte records of 8 candidates are loaded whole and transposed; the
+// kept lanes are moved to the front (lanes_of[mask]: the set bits' lane numbers, one per byte) and
+// all 8 stored, without a branch.
+struct LanesOfMask {
+  uint64_t lanes[256];
+};
+constexpr LanesOfMask lanes_of_mask() {
+  LanesOfMask t{};
+  for (unsigned mask = 0; mask < 256; ++mask)
+    for (unsigned l = 0, m = 0; l < 8; ++l)
+      if (mask >> l & 1) t.lanes[mask] |= uint64_t{l} << (8 * m++);
+  return t;
+}
+alignas(64) constexpr LanesOfMask lanes_of = lanes_of_mask();
+
+EDBD_AVX2 __m256 image_distance_avx2(__m256 a, __m256 b, __m256 edge, __m256 sign) {
+  const __m256 d = _mm256_andnot_ps(sign, _mm256_sub_ps(a, b));
+  return _mm256_min_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(d, edge)), d);  // e < d ? e : d
+}
+__attribute__((target("avx2"))) NearCandidates near_candidates_avx2(const NearRecord* near, const uint32_t* ids,
+                                                                    uint32_t count, uint32_t self, float box_edge,
+                                                                    uint32_t* kept_self, uint32_t* kept) {
+  const NearRecord& p = near[self];
+  const __m256 px = _mm256_set1_ps(p.x), py = _mm256_set1_ps(p.y), pz = _mm256_set1_ps(p.z);
+  const __m256 pr = _mm256_set1_ps(p.reach), edge = _mm256_set1_ps(box_edge), sign = _mm256_set1_ps(-0.0f);
+  const __m256i me = _mm256_set1_epi32(static_cast<int>(self)), lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  NearCandidates c{0, 0};
+  for (uint32_t k = 0; k < count; k += 8) {
+    const int left = static_cast<int>(count - k < 8 ? count - k : 8);
+    const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(left), lanes);
+    const __m256i id = _mm256_maskload_epi32(reinterpret_cast<const int*>(ids + k), valid);  // 0 past the end
+    alignas(32) uint32_t j[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(j), id);
+    __m256 r[4];  // records l and l + 4
+    for (int l = 0; l < 4; ++l)
+      r[l] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(&near[j[l]].x)), _mm_load_ps(&near[j[l + 4]].x), 1);
+    const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    const __m256 mx = image_distance_avx2(px, _mm256_shuffle_ps(t0, t2, 0x44), edge, sign);
+    const __m256 my = image_distance_avx2(py, _mm256_shuffle_ps(t0, t2, 0xEE), edge, sign);
+    const __m256 mz = image_distance_avx2(pz, _mm256_shuffle_ps(t1, t3, 0x44), edge, sign);
+    const __m256 reach = _mm256_add_ps(pr, _mm256_shuffle_ps(t1, t3, 0xEE));
+    const __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(mx, mx), _mm256_mul_ps(my, my)), _mm256_mul_ps(mz, mz));
+    const __m256 later = _mm256_castsi256_ps(_mm256_and_si256(valid, _mm256_cmpgt_epi32(id, me)));
+    const __m256 keep = _mm256_and_ps(later, _mm256_cmp_ps(d2, _mm256_mul_ps(reach, reach), _CMP_NGT_UQ));
+    const auto mask = static_cast<unsigned>(_mm256_movemask_ps(keep));
+    const __m256i front = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(lanes_of.lanes[mask])));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept + c.kept), _mm256_permutevar8x32_epi32(id, front));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept_self + c.kept), me);
+    c.kept += static_cast<uint32_t>(__builtin_popcount(mask));
+    c.considered += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(later))));
+  }
+  return c;
+}
 #endif
 
 const ContactKernels sse2_kernels{"sse2", contact_times_at_now_sse2, earliest_contact_sse2,
-                                  contacts_before_at_now_sse2};
+                                  contacts_before_at_now_sse2, near_candidates_sse2, pair_times_at_now_sse2};
 #ifdef EDBD_HAVE_AVX2_VARIANT
 const ContactKernels avx2_kernels{"avx2", contact_times_at_now_avx2, earliest_contact_avx2,
-                                  contacts_before_at_now_avx2};
+                                  contacts_before_at_now_avx2, near_candidates_avx2, pair_times_at_now_avx2};
 #endif
 
 }  // namespace

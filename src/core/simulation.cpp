@@ -345,34 +345,51 @@ void Simulation::predict_all() {
   // updates both partners (half the work of N separate predict() calls).
   const uint32_t n = static_cast<uint32_t>(size());
   double latest = 0.0;  // no contact at or after the latest event time can become an event
+  // The pre-filter's records (contact_kernel.hpp) for the deadline horizon_ - now_ >= latest (a
+  // list exit t with fl(now_ + t) < horizon_ has t < horizon_ - now_).
+  std::vector<NearRecord> scratch;  // the records are kept between redraws only with a bath
+  std::vector<NearRecord>& near = std::isfinite(options_.translational_redraw_interval) ? near_ : scratch;
+  near.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     advance(i, now_);
+    near[i] = near_record(kin_[i], horizon_ - now_, box_.edge);
     event_time_[i] = list_exit_time(i);  // relative to now_ until the end
     event_partner_[i] = n;
     if (!(now_ + event_time_[i] < horizon_)) event_time_[i] = horizon_ - now_, event_partner_[i] = no_event;
     latest = std::max(latest, event_time_[i]);
   }
   counters_.predictions += n;
-  // The kernel returns only the contacts before `latest` (about the horizon), in list order.
-  const ContactsBeforeKernel contacts_before = contact_kernels().contacts_before_at_now;
-  uint32_t later[contact_batch], hit[contact_batch];
-  double tau[contact_batch];
+  // The pairs (i, j > i) of the lists that the pre-filter keeps (contact_kernel.hpp: it drops only
+  // pairs that cannot touch before `latest`), buffered in list order, then their contacts before
+  // `latest` (about the horizon) in that order: the contacts of all pairs, bit for bit.
+  // pair_checks counts the pairs (i, j > i) considered, filtered or not.
+  const ContactKernels& kernels = contact_kernels();
+  const auto edge = static_cast<float>(box_.edge);
+  constexpr uint32_t buffer = 8 * contact_batch;
+  uint32_t first[buffer + 8], second[buffer + 8], m = 0;
+  double tau[buffer + 3];
+  const auto flush = [&] {
+    kernels.pair_times_at_now(kin_.data(), first, second, m, box_.edge, tau);
+    for (uint32_t k = 0; k < m; ++k) {
+      if (!(tau[k] < latest)) continue;
+      const uint32_t i = first[k], j = second[k];
+      if (tau[k] < event_time_[i]) event_time_[i] = tau[k], event_partner_[i] = j;
+      if (tau[k] < event_time_[j]) event_time_[j] = tau[k], event_partner_[j] = i;
+    }
+    m = 0;
+  };
   for (uint32_t i = 0; i < n; ++i) {
-    const ContactProbe probe{kin_[i].position, kin_[i].velocity, kin_[i].radius, now_, box_.edge};
-    const uint32_t* p = neighbours_.begin(i);
-    const uint32_t* const end = neighbours_.end(i);
-    while (p != end) {
-      uint32_t m = 0;
-      for (; p != end && m < contact_batch; ++p) later[m] = *p, m += *p > i;
-      const uint32_t hits = contacts_before(kin_.data(), later, m, probe, latest, hit, tau);
-      counters_.pair_checks += m;
-      for (uint32_t k = 0; k < hits; ++k) {
-        const uint32_t j = later[hit[k]];
-        if (tau[k] < event_time_[i]) event_time_[i] = tau[k], event_partner_[i] = j;
-        if (tau[k] < event_time_[j]) event_time_[j] = tau[k], event_partner_[j] = i;
-      }
+    const uint32_t* const ids = neighbours_.begin(i);
+    const uint32_t count = neighbours_.count(i);
+    for (uint32_t k = 0; k < count; k += contact_batch) {
+      if (m + contact_batch > buffer) flush();
+      const NearCandidates c = kernels.near_candidates(near.data(), ids + k, std::min(count - k, contact_batch), i,
+                                                       edge, first + m, second + m);
+      counters_.pair_checks += c.considered;
+      m += c.kept;
     }
   }
+  flush();
   for (uint32_t i = 0; i < n; ++i) {
     const uint32_t partner = event_partner_[i];
     event_time_[i] = partner == no_event ? infinity : now_ + event_time_[i];
@@ -622,7 +639,7 @@ std::size_t Simulation::memory_bytes() const {
          bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) +
          neighbours_.memory_bytes() + bytes(event_time_) + bytes(event_partner_) +
          bytes(partner_count_) + bytes(collision_count_) + bytes(last_collision_) +
-         bytes(spin_epoch_) + calendar_.memory_bytes() + sizeof(*this);
+         bytes(spin_epoch_) + bytes(near_) + calendar_.memory_bytes() + sizeof(*this);
 }
 
 }  // namespace edbd

@@ -55,7 +55,7 @@ struct SimulationCounters {
   uint64_t elastic_tc_collisions = 0;
   uint64_t translational_redraws = 0;
   uint64_t predictions = 0;         // full re-predictions of one particle
-  uint64_t pair_checks = 0;         // pair predictions made by them
+  uint64_t pair_checks = 0;         // pairs considered by them (predict_all: before its pre-filter)
   double virial = 0.0;              // sum over collisions of r_ij . dp_ij (physics.md sec. 6)
   double energy_change = 0.0;       // kinetic energy change summed over collisions
 };
@@ -180,6 +180,7 @@ class Simulation {
   std::vector<double> last_collision_;        // only with the TC model
   std::vector<uint64_t> spin_epoch_;          // index of the last rotational redraw applied
   std::vector<double> redraw_normals_;        // Brownian redraws, 3 per particle
+  std::vector<NearRecord> near_;              // predict_all's pre-filter, only with a translational bath
   EventCalendar calendar_;
   SimulationCounters counters_;
   double now_ = 0.0;

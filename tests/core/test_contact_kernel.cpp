@@ -180,3 +180,80 @@ TEST_CASE("contact kernel: contacts before a deadline are exactly the scalar pre
   CHECK(mismatches == 0);
   CHECK(kept > 5000);
 }
+
+TEST_CASE("contact kernel: the pre-filter drops only pairs without a contact before the deadline", "[contact kernel]") {
+  // Random scenes (near contact, across the periodic boundary, unequal radii, some head-on pairs
+  // whose contact falls just before or after the deadline) with the probe among the records: every
+  // later candidate that near_candidates drops has a scalar time >= the deadline, and the contacts
+  // of the kept pairs (pair_times_at_now) before the deadline are those of contacts_before_at_now
+  // on all later candidates, in list order and bit for bit; every variant keeps the same pairs.
+  int calls = 0, mismatches = 0, dropped = 0, hits = 0, boundary_hits = 0;
+  for (uint64_t seed = 1; seed <= 400; ++seed) {
+    const uint32_t count = 1 + static_cast<uint32_t>(seed % contact_batch);
+    Scene s = make_scene(seed, count, true);
+    RandomStream rng(seed, make_stream_id(RandomPurpose::general, 22), 0);
+    const double t_edge = seed % 3 == 0 ? 0.05 : 0.01;  // head-on pairs meeting near this time
+    const Vec3 ahead = s.probe.velocity.normalized();
+    for (uint32_t j = 0; j < count; j += 3) {  // straight at the probe: closing speed |v_i| + |v_j|
+      Kinematics& q = s.kin[j];
+      const double speed = 3.0 * rng.uniform(), closing = s.probe.velocity.norm() + speed;
+      const double gap = closing * t_edge * (1.0 + 0.04 * (rng.uniform() - 0.5));
+      q.velocity = -speed * ahead;
+      q.position = s.box.wrap(s.probe.position + (s.probe.radius + q.radius + gap) * ahead);
+    }
+    // The probe is record `self`; the candidates below it are earlier (not considered).
+    const uint32_t self = count / 2;
+    std::vector<Kinematics> kin = s.kin;
+    kin.insert(kin.begin() + self, Kinematics{s.probe.position, s.probe.now, s.probe.velocity, s.probe.radius});
+    std::vector<uint32_t> ids, later;
+    for (uint32_t j : s.ids) ids.push_back(j < self ? j : j + 1);
+    for (uint32_t j : ids)
+      if (j > self) later.push_back(j);
+    const auto oracle_time = [&](uint32_t j) {
+      return predict_collision(s.box.nearby_image(s.probe.position - kin[j].position), s.probe.velocity - kin[j].velocity,
+                               s.probe.radius + kin[j].radius);
+    };
+    for (double deadline : {1e-40, 1e-12, 1e-3, t_edge, 0.05, 1.0, 1e6, infinity}) {
+      std::vector<NearRecord> near;
+      for (const Kinematics& k : kin) near.push_back(near_record(k, deadline, s.box.edge));
+      std::vector<uint32_t> reference;
+      for (const ContactKernels& v : available_contact_kernels()) {
+        ++calls;
+        uint32_t kept_self[contact_batch + 8], kept[contact_batch + 8], hit[contact_batch];
+        double tau[contact_batch + 3], all_tau[contact_batch];
+        const NearCandidates c = v.near_candidates(near.data(), ids.data(), count, self, static_cast<float>(s.box.edge),
+                                                   kept_self, kept);
+        const std::vector<uint32_t> kept_ids(kept, kept + c.kept);
+        if (reference.empty()) reference = kept_ids;
+        bool same = c.considered == later.size() && kept_ids == reference;
+        // kept: a subsequence of the later candidates; the dropped ones cannot touch in time
+        for (uint32_t k = 0, m = 0; k < later.size(); ++k) {
+          if (m < c.kept && kept[m] == later[k]) {
+            same = same && kept_self[m++] == self;
+            continue;
+          }
+          ++dropped;
+          same = same && !(oracle_time(later[k]) < deadline);
+        }
+        v.pair_times_at_now(kin.data(), kept_self, kept, c.kept, s.box.edge, tau);
+        const uint32_t m = v.contacts_before_at_now(kin.data(), later.data(), static_cast<uint32_t>(later.size()),
+                                                    s.probe, deadline, hit, all_tau);
+        uint32_t h = 0;
+        for (uint32_t k = 0; k < c.kept; ++k) {
+          same = same && same_bits(tau[k], oracle_time(kept[k]));
+          if (!(tau[k] < deadline)) continue;
+          same = same && h < m && later[hit[h]] == kept[k] && same_bits(all_tau[h], tau[k]);
+          ++h;
+          ++hits;
+          boundary_hits += deadline == t_edge && tau[k] > 0.9 * deadline;
+        }
+        if (!same || h != m) ++mismatches;
+      }
+    }
+  }
+  INFO(calls << " calls, " << dropped << " dropped, " << hits << " contacts, " << boundary_hits << " near the deadline");
+  CHECK(mismatches == 0);
+  CHECK(dropped > 5000);       // the filter drops pairs,
+  CHECK(hits > 2000);          // keeps contacts,
+  CHECK(boundary_hits > 100);  // also those just before the deadline
+}
