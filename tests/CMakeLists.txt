@@ -131,14 +131,16 @@ if(SNAKEMAKE)
                        PROPERTIES TIMEOUT 900 LABELS slow COST 60)
 
   # The cluster path on a real single-node SLURM that the tests start and stop themselves
-  # (tests/cluster/local_slurm.sh; skipped, exit 77, where its daemons cannot start): the tiny
-  # workflow through the SLURM profile against the local run above (the fixture).
-  add_test(NAME "cluster: tiny workflow through the SLURM profile equals the local run"
+  # (tests/cluster/local_slurm.sh; skipped, exit 77, where its daemons cannot start): two figures
+  # of the tiny workflow and all they need (a fifth of its jobs, every kind of rule) through the
+  # SLURM profile against the local run above (the fixture). The whole tiny workflow through SLURM
+  # took 357 s after the fixture's 253 s: that chain was the suite's wall time (CI over 15 min).
+  add_test(NAME "cluster: tiny-workflow figures through the SLURM profile equal the local run"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_workflow.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:edbd-init> ${CMAKE_CURRENT_BINARY_DIR}/cluster-tiny
                    ${CMAKE_CURRENT_BINARY_DIR}/workflow-tiny)
-  set_tests_properties("cluster: tiny workflow through the SLURM profile equals the local run"
-                       PROPERTIES TIMEOUT 3000 LABELS slow COST 250 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
+  set_tests_properties("cluster: tiny-workflow figures through the SLURM profile equal the local run"
+                       PROPERTIES TIMEOUT 1800 LABELS slow COST 80 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED tiny_workflow)
   # A production stopped at its wall-time limit (SIGTERM checkpoint) is resubmitted and continued
   # bitwise; Ctrl-C cancels the submitted jobs; Snakemake's native --slurm executor.
   add_test(NAME "cluster: wall-time kill is retried and continued bitwise"

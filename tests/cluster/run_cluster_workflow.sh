@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The tiny workflow through the SLURM profile on a real single-node SLURM (local_slurm.sh): every
-# figure and the validation are made, the summaries and the validation table equal the local
-# run's (the tiny workflow test's results, a CTest fixture) bitwise, the short jobs ran grouped
-# (fewer sbatch submissions than jobs), every SLURM job completed and the queue ends empty.
+# Part of the tiny workflow through the SLURM profile on a real single-node SLURM (local_slurm.sh):
+# two figures with everything they need (43 jobs of every kind: init, theory points and cooling
+# curves, equilibration, production, analysis, summaries, figures; a fifth of the whole tiny
+# workflow, which the local test runs). The studies' summaries (every fitted number) equal the
+# local run's (the tiny workflow test's results, a CTest fixture) bitwise, the short jobs ran
+# grouped (fewer sbatch submissions than jobs), every SLURM job completed and the queue ends empty.
 # Skips (exit 77) with one line where the daemons cannot start.
 # Usage: run_cluster_workflow.sh <project root> <folder of the edbd programs> <output folder> <local results>
 set -uo pipefail
@@ -11,12 +13,18 @@ here=$(cd "$(dirname "$0")" && pwd)
 source "$here/cluster_common.sh"
 begin_cluster_test "$root" "$out" || exit
 
+figures=(fig4_07_newtonian_energies fig4_11_brownian_friction)
+studies=(newtonian_thesis_rule newtonian_coulomb brownian_friction)
+targets=()
+for f in "${figures[@]}"; do targets+=("$out/figures/$f.png" "$out/figures/$f.pdf" "$out/figures/$f.txt"); done
+for s in "${studies[@]}"; do targets+=("$out/$s/summary.csv"); done
+
 t0=$SECONDS
 # The profile asks 16000 MB for an analysis (paper scale): on a 24 GB node they would run one at
 # a time; the tiny ones need little. (This list replaces the profile's set-resources.)
-EDBD_SBATCH="" profile_snakemake --set-resources analyse:mem_mb=2000 \
+EDBD_SBATCH="" profile_snakemake "${targets[@]}" --set-resources analyse:mem_mb=2000 \
   --configfile config/tiny.yaml --config "results=$out" "programs=$programs" \
-  > "$out/cluster-run.log" 2>&1 || { tail -40 "$out/cluster-run.log" >&2; fail "the tiny workflow failed on the cluster"; }
+  > "$out/cluster-run.log" 2>&1 || { tail -40 "$out/cluster-run.log" >&2; fail "the tiny workflow's figures failed on the cluster"; }
 wall=$((SECONDS - t0))
 
 jobs=$(awk '$1 == "total" {print $2; exit}' "$out/cluster-run.log")
@@ -27,25 +35,17 @@ completed=$(scontrol --oneliner show jobs | grep -c "JobState=COMPLETED")
 [ -n "$jobs" ] || fail "no job table in the cluster run's log"
 [ "$slurm_jobs" -eq "$submissions" ] || fail "SLURM knows $slurm_jobs jobs, Snakemake submitted $submissions"
 [ "$completed" -eq "$slurm_jobs" ] || fail "only $completed of $slurm_jobs SLURM jobs completed: $(scontrol --oneliner show jobs | grep -v COMPLETED | head -3)"
-[ "$groups" -gt 0 ] && [ "$submissions" -lt "$((jobs - 1))" ] || fail "no grouping: $submissions submissions for $jobs jobs"
-echo "cluster test: $((jobs - 1)) jobs (and the local target rule) ran in $submissions sbatch submissions ($groups of them job groups), all COMPLETED, in $wall s"
+[ "$groups" -gt 0 ] && [ "$submissions" -lt "$jobs" ] || fail "no grouping: $submissions submissions for $jobs jobs"
+echo "cluster test: $jobs jobs ran in $submissions sbatch submissions ($groups of them job groups), all COMPLETED, in $wall s"
 
-n=0
-for f in "$local"/figures/*.png "$local"/figures/*.pdf "$local"/figures/*.txt; do
-  [ -s "$out/figures/${f##*/}" ] || fail "figure file ${f##*/} not made on the cluster"
-  n=$((n + 1))
+for f in "${figures[@]}"; do
+  for e in png pdf txt; do [ -s "$out/figures/$f.$e" ] || fail "figure file $f.$e not made on the cluster"; done
 done
-[ "$n" -ge 3 ] || fail "the local run has only $n figure files"
-cmp -s "$local/checks/validation.csv" "$out/checks/validation.csv" || fail "the validation table differs from the local run's"
-if grep -q ',FAIL$' "$out/checks/validation.csv"; then fail "a validation check failed"; fi
-s=0
-for f in "$local"/*/summary.csv; do
-  study=$(basename "$(dirname "$f")")
-  cmp -s "$f" "$out/$study/summary.csv" || fail "summary of $study differs from the local run's"
-  s=$((s + 1))
+for s in "${studies[@]}"; do
+  [ -s "$local/$s/summary.csv" ] || fail "the local run has no summary of $s"
+  cmp -s "$local/$s/summary.csv" "$out/$s/summary.csv" || fail "summary of $s differs from the local run's"
 done
-[ "$s" -ge 3 ] || fail "the local run has only $s summaries"
-echo "cluster test: all $n figure files made; validation table and $s study summaries bitwise equal to the local run's"
+echo "cluster test: figures ${figures[*]} made (png, pdf, caption); the summaries of ${#studies[@]} studies bitwise equal to the local run's"
 
 [ -z "$(squeue -h -o %i)" ] || fail "jobs left in the queue: $(squeue -h -o '%i %j %T' | head -3)"
 stop_cluster
