@@ -81,104 +81,151 @@ EDBD_AVX2 void transpose4(__m256d& a, __m256d& b, __m256d& c, __m256d& d) {
   a = _mm256_permute2f128_pd(t0, t2, 0x20), c = _mm256_permute2f128_pd(t0, t2, 0x31);
   b = _mm256_permute2f128_pd(t1, t3, 0x20), d = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
-EDBD_AVX2 __m256d add(__m256d a, __m256d b) { return _mm256_add_pd(a, b); }
-EDBD_AVX2 __m256d sub(__m256d a, __m256d b) { return _mm256_sub_pd(a, b); }
-EDBD_AVX2 __m256d mul(__m256d a, __m256d b) { return _mm256_mul_pd(a, b); }
-EDBD_AVX2 __m256d div(__m256d a, __m256d b) { return _mm256_div_pd(a, b); }
-EDBD_AVX2 __m256d broadcast(double x) { return _mm256_set1_pd(x); }
-// rotate_free's series on four lanes, operand for operand.
-EDBD_AVX2 __m256d series(__m256d x2, __m256d x4, const double (&c)[3]) {
-  return add(sub(broadcast(1.0), mul(x2, broadcast(c[0]))), mul(x4, sub(broadcast(c[1]), mul(x2, broadcast(c[2])))));
+EDBD_AVX2 __m256d halves(const double* lo, const double* hi) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(lo)), _mm_loadu_pd(hi), 1);
+}
+// Four quaternions (16 consecutive doubles, x y z w each) as columns, loaded by halves (fewer
+// lane-crossing shuffles than transpose4).
+EDBD_AVX2 void load_quats(const double* p, __m256d& x, __m256d& y, __m256d& z, __m256d& w) {
+  const __m256d xy02 = halves(p, p + 8), xy13 = halves(p + 4, p + 12);
+  const __m256d zw02 = halves(p + 2, p + 10), zw13 = halves(p + 6, p + 14);
+  x = _mm256_unpacklo_pd(xy02, xy13), y = _mm256_unpackhi_pd(xy02, xy13);
+  z = _mm256_unpacklo_pd(zw02, zw13), w = _mm256_unpackhi_pd(zw02, zw13);
 }
 
-// Four particles i0 .. i0 + 3 that are all swept: sweep_one's operations on four lanes
-// (rotate_free's series branch and Eigen's quaternion product, operand for operand). Returns
-// the lanes left to sweep_one: rotation angle too large for the series, or no time elapsed.
-template <bool redraw>
-__attribute__((target("avx2"))) unsigned sweep_four(const SpinRedrawSweep& s, uint32_t i0) {
-  Kinematics* k = s.kin + i0;
-  __m256d px = _mm256_load_pd(&k[0].position.x()), py = _mm256_load_pd(&k[1].position.x());
-  __m256d pz = _mm256_load_pd(&k[2].position.x()), t = _mm256_load_pd(&k[3].position.x());
-  __m256d vx = _mm256_load_pd(&k[0].velocity.x()), vy = _mm256_load_pd(&k[1].velocity.x());
-  __m256d vz = _mm256_load_pd(&k[2].velocity.x()), radius = _mm256_load_pd(&k[3].velocity.x());
-  transpose4(px, py, pz, t);
-  transpose4(vx, vy, vz, radius);
-  Quat* q = s.orientation + i0;
-  __m256d bx = _mm256_loadu_pd(q[0].coeffs().data()), by = _mm256_loadu_pd(q[1].coeffs().data());
-  __m256d bz = _mm256_loadu_pd(q[2].coeffs().data()), bw = _mm256_loadu_pd(q[3].coeffs().data());
-  transpose4(bx, by, bz, bw);
-  // The four spins are 12 consecutive doubles (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3).
-  double* w = &s.spin[i0].x();
-  const __m256d w0 = _mm256_loadu_pd(w), w1 = _mm256_loadu_pd(w + 4), w2 = _mm256_loadu_pd(w + 8);
-  const __m256d x0y0x2y2 = _mm256_blend_pd(w0, w1, 0xC), z0x1z2x3 = _mm256_permute2f128_pd(w0, w2, 0x21);
-  const __m256d y1z1y3z3 = _mm256_blend_pd(w1, w2, 0xC);
-  const __m256d wx = _mm256_blend_pd(x0y0x2y2, z0x1z2x3, 0xA), wy = _mm256_shuffle_pd(x0y0x2y2, y1z1y3z3, 0x5);
-  const __m256d wz = _mm256_blend_pd(z0x1z2x3, y1z1y3z3, 0xA);
+// G groups of four particles in lanes, operated on together: the sweep's body is written once,
+// and for G = 2 the two groups' dependency chains interleave instruction by instruction (the
+// chain of one group is too long for the reorder window to overlap it with the next; G = 3 was
+// no faster, its registers spill).
+template <int G>
+struct Lanes {
+  __m256d v[G];
+};
+template <int G>
+EDBD_AVX2 Lanes<G> splat(double x) {
+  Lanes<G> r;
+  for (int g = 0; g < G; ++g) r.v[g] = _mm256_set1_pd(x);
+  return r;
+}
+#define EDBD_LANES_OP(op, intrinsic)                                                \
+  template <int G>                                                                  \
+  EDBD_AVX2 Lanes<G> operator op(Lanes<G> a, Lanes<G> b) {                          \
+    for (int g = 0; g < G; ++g) a.v[g] = intrinsic(a.v[g], b.v[g]);                 \
+    return a;                                                                       \
+  }                                                                                 \
+  template <int G>                                                                  \
+  EDBD_AVX2 Lanes<G> operator op(double a, Lanes<G> b) { return splat<G>(a) op b; } \
+  template <int G>                                                                  \
+  EDBD_AVX2 Lanes<G> operator op(Lanes<G> a, double b) { return a op splat<G>(b); }
+EDBD_LANES_OP(+, _mm256_add_pd)
+EDBD_LANES_OP(-, _mm256_sub_pd)
+EDBD_LANES_OP(*, _mm256_mul_pd)
+#undef EDBD_LANES_OP
 
-  const __m256d time = broadcast(s.time), dt = sub(time, t);
-  px = add(px, mul(vx, dt)), py = add(py, mul(vy, dt)), pz = add(pz, mul(vz, dt));
-  const __m256d half_dt = mul(broadcast(0.5), dt);
-  const __m256d x2 = mul(add(add(mul(wx, wx), mul(wy, wy)), mul(wz, wz)), mul(half_dt, half_dt)), x4 = mul(x2, x2);
-  const __m256d cos_x = series(x2, x4, cos_series);
-  const __m256d sin_x_over_speed = mul(half_dt, series(x2, x4, sinc_series));
-  const __m256d ax = mul(sin_x_over_speed, wx), ay = mul(sin_x_over_speed, wy), az = mul(sin_x_over_speed, wz);
-  const __m256d aw = cos_x;
-  __m256d rx = sub(add(mul(aw, bx), mul(ay, bz)), sub(mul(az, by), mul(ax, bw)));
-  __m256d ry = add(add(mul(aw, by), mul(ay, bw)), sub(mul(az, bx), mul(ax, bz)));
-  __m256d rz = add(sub(mul(aw, bz), mul(ay, bx)), add(mul(az, bw), mul(ax, by)));
-  __m256d rw = sub(sub(mul(aw, bw), mul(ay, by)), add(mul(az, bz), mul(ax, bx)));
-  const __m256d norm = add(add(mul(rx, rx), mul(rz, rz)), add(mul(ry, ry), mul(rw, rw)));
-  const __m256d f = sub(broadcast(1.5), mul(broadcast(0.5), norm));
-  rx = mul(rx, f), ry = mul(ry, f), rz = mul(rz, f), rw = mul(rw, f);
+// Particles i0 .. i0 + 4G - 1, if all are swept: sweep_one's operations on their lanes, operand
+// for operand (rotate_free's series branch, Eigen's quaternion product; each operator below is
+// one vector instruction, grouped as written). Returns the lanes left to sweep_one, bit 4 g + l
+// for lane l of group g: all of them if one is not swept, else those without rotation or with
+// a rotation angle too large for the series.
+template <bool redraw, int G>
+__attribute__((target("avx2"))) unsigned sweep_lanes(const SpinRedrawSweep& s, uint32_t i0) {
+  if (s.epoch != nullptr) {
+    const __m256i due = _mm256_set1_epi64x(static_cast<long long>(s.index - (redraw ? 1 : 0)));
+    for (int g = 0; g < G; ++g) {
+      const __m256i e = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.epoch + i0 + 4 * g));
+      if (_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpeq_epi64(e, due))) != 0xF) return (1u << 4 * G) - 1;
+    }
+  }
+  Kinematics* const k = s.kin + i0;
+  double* const q = s.orientation[i0].coeffs().data();  // x y z w, 4 doubles per particle
+  double* const w = &s.spin[i0].x();                    // 3 doubles per particle
+  Lanes<G> t, bx, by, bz, bw, wx, wy, wz;
+  for (int g = 0; g < G; ++g) {
+    const Kinematics* kg = k + 4 * g;
+    const __m256d t01 = _mm256_blend_pd(_mm256_broadcast_sd(&kg[0].local_time), _mm256_broadcast_sd(&kg[1].local_time), 0x2);
+    const __m256d t23 = _mm256_blend_pd(_mm256_broadcast_sd(&kg[2].local_time), _mm256_broadcast_sd(&kg[3].local_time), 0x8);
+    t.v[g] = _mm256_blend_pd(t01, t23, 0xC);
+    load_quats(q + 16 * g, bx.v[g], by.v[g], bz.v[g], bw.v[g]);
+    // The four spins are 12 consecutive doubles (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3).
+    const double* wg = w + 12 * g;
+    const __m256d w0 = _mm256_loadu_pd(wg), w1 = _mm256_loadu_pd(wg + 4), w2 = _mm256_loadu_pd(wg + 8);
+    const __m256d x0y0x2y2 = _mm256_blend_pd(w0, w1, 0xC), z0x1z2x3 = _mm256_permute2f128_pd(w0, w2, 0x21);
+    const __m256d y1z1y3z3 = _mm256_blend_pd(w1, w2, 0xC);
+    wx.v[g] = _mm256_blend_pd(x0y0x2y2, z0x1z2x3, 0xA), wy.v[g] = _mm256_shuffle_pd(x0y0x2y2, y1z1y3z3, 0x5);
+    wz.v[g] = _mm256_blend_pd(z0x1z2x3, y1z1y3z3, 0xA);
+  }
 
-  // Lanes for the scalar code: dt == 0 (nothing moves) or x2 >= series_limit (sin and cos); x2 == 0
-  // (no rotation) keeps q.
-  const __m256d scalar = _mm256_or_pd(_mm256_cmp_pd(dt, _mm256_setzero_pd(), _CMP_EQ_OQ),
-                                      _mm256_cmp_pd(x2, broadcast(series_limit), _CMP_NLT_UQ));
-  const __m256d still = _mm256_cmp_pd(x2, _mm256_setzero_pd(), _CMP_EQ_OQ);
-  rx = _mm256_blendv_pd(rx, bx, still), ry = _mm256_blendv_pd(ry, by, still);
-  rz = _mm256_blendv_pd(rz, bz, still), rw = _mm256_blendv_pd(rw, bw, still);
-  const unsigned left = static_cast<unsigned>(_mm256_movemask_pd(scalar));
+  const Lanes<G> dt = s.time - t, half_dt = 0.5 * dt;
+  const Lanes<G> x2 = ((wx * wx + wy * wy) + wz * wz) * (half_dt * half_dt), x4 = x2 * x2;
+  const Lanes<G> cos_x = (1.0 - x2 * cos_series[0]) + x4 * (cos_series[1] - x2 * cos_series[2]);
+  const Lanes<G> sin_x_over_speed =
+      half_dt * ((1.0 - x2 * sinc_series[0]) + x4 * (sinc_series[1] - x2 * sinc_series[2]));
+  const Lanes<G> ax = sin_x_over_speed * wx, ay = sin_x_over_speed * wy, az = sin_x_over_speed * wz, aw = cos_x;
+  Lanes<G> rx = (aw * bx + ay * bz) - (az * by - ax * bw);
+  Lanes<G> ry = (aw * by + ay * bw) + (az * bx - ax * bz);
+  Lanes<G> rz = (aw * bz - ay * bx) + (az * bw + ax * by);
+  Lanes<G> rw = (aw * bw - ay * by) - (az * bz + ax * bx);
+  const Lanes<G> f = 1.5 - 0.5 * ((rx * rx + rz * rz) + (ry * ry + rw * rw));
+  rx = rx * f, ry = ry * f, rz = rz * f, rw = rw * f;
 
-  transpose4(px, py, pz, t = time);
-  transpose4(rx, ry, rz, rw);
-  const __m256d rows[4] = {px, py, pz, t}, quats[4] = {rx, ry, rz, rw};
-  for (unsigned l = 0; l < 4; ++l) {
-    if (left >> l & 1u) continue;
-    _mm256_store_pd(&k[l].position.x(), rows[l]);
-    _mm256_storeu_pd(q[l].coeffs().data(), quats[l]);
+  // The series lanes are those with 0 < x2 < series_limit; the others go to the scalar code:
+  // x2 >= series_limit (sin and cos), x2 == 0 (no rotation: q stays; also whenever dt == 0).
+  unsigned left = 0;
+  for (int g = 0; g < G; ++g) {
+    const __m256d scalar = _mm256_or_pd(_mm256_cmp_pd(x2.v[g], _mm256_setzero_pd(), _CMP_NGT_UQ),
+                                        _mm256_cmp_pd(x2.v[g], _mm256_set1_pd(series_limit), _CMP_NLT_UQ));
+    left |= static_cast<unsigned>(_mm256_movemask_pd(scalar)) << 4 * g;
+  }
+  // Free flight on the particles' rows (x y z local_time) as they lie, then the new orientations.
+  const __m256d time = _mm256_set1_pd(s.time);
+  for (int g = 0; g < G; ++g) {
+    __m256d quats[4] = {rx.v[g], ry.v[g], rz.v[g], rw.v[g]};
+    transpose4(quats[0], quats[1], quats[2], quats[3]);
+    for (int l = 0; l < 4; ++l) {
+      if (left >> (4 * g + l) & 1u) continue;
+      Kinematics& kl = k[4 * g + l];
+      const __m256d dt_l = _mm256_sub_pd(time, _mm256_broadcast_sd(&kl.local_time));
+      const __m256d p = _mm256_add_pd(_mm256_load_pd(&kl.position.x()), _mm256_mul_pd(_mm256_load_pd(&kl.velocity.x()), dt_l));
+      _mm256_store_pd(&kl.position.x(), _mm256_blend_pd(p, time, 0x8));
+      _mm256_storeu_pd(q + 4 * (4 * g + l), quats[l]);
+    }
   }
   if constexpr (redraw) {
-    const __m256d width = _mm256_sqrt_pd(div(broadcast(s.kT), _mm256_loadu_pd(s.inertia + i0)));
-    const double* z = s.normals + 3 * std::size_t{i0};
-    if (left == 0) {  // spin c of lane l = width_l z_(3 l + c): the widths spread as the spins lie
-      _mm256_storeu_pd(w, mul(_mm256_permute4x64_pd(width, 0x40), _mm256_loadu_pd(z)));
-      _mm256_storeu_pd(w + 4, mul(_mm256_permute4x64_pd(width, 0xA5), _mm256_loadu_pd(z + 4)));
-      _mm256_storeu_pd(w + 8, mul(_mm256_permute4x64_pd(width, 0xFE), _mm256_loadu_pd(z + 8)));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.epoch + i0), _mm256_set1_epi64x(static_cast<long long>(s.index)));
-      return left;
-    }
-    alignas(32) double wd[4];
-    _mm256_store_pd(wd, width);
-    for (unsigned l = 0; l < 4; ++l) {
-      if (left >> l & 1u) continue;
-      for (int c = 0; c < 3; ++c) w[3 * l + c] = wd[l] * z[3 * l + c];
-      s.epoch[i0 + l] = s.index;
+    for (int g = 0; g < G; ++g) {
+      const uint32_t ig = i0 + 4 * g;
+      const __m256d width = _mm256_sqrt_pd(_mm256_div_pd(_mm256_set1_pd(s.kT), _mm256_loadu_pd(s.inertia + ig)));
+      const double* z = s.normals + 3 * std::size_t{ig};
+      double* wg = w + 12 * g;
+      const unsigned lanes = left >> 4 * g & 0xFu;
+      if (lanes == 0) {  // spin c of lane l = width_l z_(3 l + c): the widths spread as the spins lie
+        _mm256_storeu_pd(wg, _mm256_mul_pd(_mm256_permute4x64_pd(width, 0x40), _mm256_loadu_pd(z)));
+        _mm256_storeu_pd(wg + 4, _mm256_mul_pd(_mm256_permute4x64_pd(width, 0xA5), _mm256_loadu_pd(z + 4)));
+        _mm256_storeu_pd(wg + 8, _mm256_mul_pd(_mm256_permute4x64_pd(width, 0xFE), _mm256_loadu_pd(z + 8)));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.epoch + ig), _mm256_set1_epi64x(static_cast<long long>(s.index)));
+        continue;
+      }
+      alignas(32) double wd[4];
+      _mm256_store_pd(wd, width);
+      for (unsigned l = 0; l < 4; ++l) {
+        if (lanes >> l & 1u) continue;
+        for (int c = 0; c < 3; ++c) wg[3 * l + c] = wd[l] * z[3 * l + c];
+        s.epoch[ig + l] = s.index;
+      }
     }
   }
   return left;
 }
 
+// Groups of eight particles (two interleaved groups of four), then one of four, then one by one.
 template <bool redraw>
 __attribute__((target("avx2"))) void sweep_avx2(const SpinRedrawSweep& s, uint32_t n) {
   uint32_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    bool all = true;
-    for (uint32_t l = 0; l < 4; ++l) all = all && swept<redraw>(s, i + l);
-    const unsigned left = all ? sweep_four<redraw>(s, i) : 0xFu;
-    for (unsigned l = 0; l < 4; ++l)
+  const auto rest = [&](unsigned left, uint32_t lanes) {
+    for (uint32_t l = 0; l < lanes; ++l)
       if (left >> l & 1u) sweep_one<redraw>(s, i + l);
-  }
+  };
+  for (; i + 8 <= n; i += 8) rest(sweep_lanes<redraw, 2>(s, i), 8);
+  for (; i + 4 <= n; i += 4) rest(sweep_lanes<redraw, 1>(s, i), 4);
   for (; i < n; ++i) sweep_one<redraw>(s, i);
 }
 #endif

@@ -3,10 +3,10 @@
 // at every rotational redraw time k dt_r every particle is brought there (free flight and free
 // rotation) and gets the spin w = sqrt(kT/I) (z_0, z_1, z_2), z the first three normals of the
 // stream (seed, rotational redraw k, particle id); at every translational redraw every particle
-// is brought there the same way, spins kept. The sweeps run four particles per step in vector
-// lanes with exactly the operations of the scalar code (same bits on every instruction set);
-// particles they cannot take (the rare rotation by more than 0.06 rad, which needs sin and cos)
-// go through the scalar code.
+// is brought there the same way, spins kept. The sweeps run eight particles per step (two groups
+// of four vector lanes) with exactly the operations of the scalar code (same bits on every
+// instruction set); particles they cannot take (the rare rotation by more than 0.06 rad, which
+// needs sin and cos, or none at all) go through the scalar code.
 #include <cstdint>
 
 #include "core/contact_kernel.hpp"

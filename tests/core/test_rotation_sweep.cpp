@@ -50,6 +50,19 @@ Particles make(uint32_t n, double time, uint64_t index, uint64_t seed) {
   return p;
 }
 
+// Every particle due (epoch index - 1), spins of the size the bath gives, a local time before
+// the redraw time: all of them go through the vector lanes.
+Particles make_plain(uint32_t n, double time, uint64_t index, uint64_t seed) {
+  Particles p = make(n, time, index, seed);
+  RandomStream rng(seed, make_stream_id(RandomPurpose::general, 33), 0);
+  for (uint32_t i = 0; i < n; ++i) {
+    p.kin[i].local_time = time - 0.003 * (0.1 + rng.uniform());
+    p.spin[i] = 1.5 * Vec3(rng.normal(), rng.normal(), rng.normal());
+    p.epoch[i] = index - 1;
+  }
+  return p;
+}
+
 bool same(const Particles& a, const Particles& b) {
   const std::size_t n = a.kin.size();
   return std::memcmp(a.kin.data(), b.kin.data(), n * sizeof(Kinematics)) == 0 &&
@@ -62,7 +75,7 @@ bool same(const Particles& a, const Particles& b) {
 TEST_CASE("rotation sweep: vector lanes equal the scalar rule bit for bit", "[rotation sweep]") {
   const double time = 12.375;
   const uint64_t index = 4125;
-  for (uint32_t n : {1u, 3u, 4u, 5u, 64u, 1001u}) {
+  for (uint32_t n : {1u, 3u, 4u, 5u, 7u, 8u, 9u, 12u, 13u, 15u, 16u, 17u, 64u, 1001u, 1003u, 1372u}) {
     const Particles start = make(n, time, index, n);
     Particles fast = start, scalar = start, lazy = start;
     sweep_spin_redraw(fast.sweep(time, index), n);
@@ -88,6 +101,40 @@ TEST_CASE("rotation sweep: vector lanes equal the scalar rule bit for bit", "[ro
   }
 }
 
+TEST_CASE("rotation sweep: any one lane of a block of eight may go to the scalar code", "[rotation sweep]") {
+  // The vector sweep takes eight particles at a time (two groups of four lanes) and leaves some
+  // lanes to the scalar code: a rotation too large for the series, none at all, no time elapsed;
+  // a particle not due sends its whole block there. Each such particle at each position of a
+  // block (and in the group of four and the single particles after the blocks), the others
+  // ordinary, in both sweeps: the same bits as the scalar code.
+  const double time = 12.375;
+  const uint64_t index = 4125;
+  enum Kind { large_angle, no_spin, at_time, not_due, kinds };
+  for (uint32_t n : {8u, 16u, 23u}) {
+    const Particles plain = make_plain(n, time, index, 7);
+    for (int kind = 0; kind < kinds; ++kind)
+      for (uint32_t p = 0; p < n; ++p) {
+        Particles start = plain;
+        if (kind == large_angle) start.spin[p] *= 300.0;
+        if (kind == no_spin) start.spin[p] = Vec3::Zero();
+        if (kind == at_time) start.kin[p].local_time = time;
+        if (kind == not_due) start.epoch[p] = index - 2;
+        Particles fast = start, scalar = start;
+        sweep_spin_redraw(fast.sweep(time, index), n);
+        sweep_spin_redraw_scalar(scalar.sweep(time, index), n);
+        INFO("n = " << n << ", kind " << kind << ", particle " << p);
+        CHECK(same(fast, scalar));
+        CHECK(!same(start, fast));
+        // Without a redraw (epochs index - 1 are the due ones there).
+        Particles fast_free = start, scalar_free = start;
+        sweep_free_motion(fast_free.sweep(time, index - 1), n);
+        sweep_free_motion_scalar(scalar_free.sweep(time, index - 1), n);
+        CHECK(same(fast_free, scalar_free));
+        CHECK(!same(start, fast_free));
+      }
+  }
+}
+
 TEST_CASE("rotation sweep: free rotation keeps |q| = 1 and turns by |w| dt", "[rotation sweep]") {
   // About a fixed axis the rotation angle adds up: 1000 small steps equal one large one.
   const Vec3 w(0.3, -1.1, 0.7);
@@ -106,7 +153,7 @@ TEST_CASE("rotation sweep: free motion without redraw equals the scalar rule bit
   const double time = 12.375;
   const uint64_t index = 4124;  // make() gives most particles this epoch, a few index - 1
   for (bool bath : {true, false}) {
-    for (uint32_t n : {1u, 3u, 4u, 5u, 64u, 1001u}) {
+    for (uint32_t n : {1u, 3u, 4u, 5u, 7u, 8u, 9u, 12u, 13u, 15u, 16u, 17u, 64u, 1001u, 1003u}) {
       const Particles start = make(n, time, index + 1, n);
       Particles fast = start, scalar = start, lazy = start;
       SpinRedrawSweep f = fast.sweep(time, index), s = scalar.sweep(time, index);
