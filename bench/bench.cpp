@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -77,6 +78,10 @@ Simulation newtonian_system(std::size_t n, double phi, uint64_t seed) {
 void newtonian_case(const char* name, std::size_t n_target, double phi,
                     double equilibration_per_particle, double timed_per_particle) {
   const std::size_t n = fcc_size(n_target);
+  // Freed memory of the cases before stays resident in malloc's heap and would be reused
+  // unseen: without the trim, c_scaling_1e6 after the smaller cases showed 230.6 B per particle
+  // instead of its 258 alone.
+  ::malloc_trim(0);
   const double rss0 = resident_bytes();
   Simulation sim = newtonian_system(n, phi, 42);
   const auto eq0 = std::chrono::steady_clock::now();
