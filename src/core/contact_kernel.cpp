@@ -71,21 +71,6 @@ EarliestContact earliest_contact_sse2(const Kinematics* kin, const uint32_t* ids
   return best;
 }
 
-// Appends the candidates first + l, l < n, with times t[l] below the deadline to hit/tau[m..].
-[[gnu::always_inline]] inline uint32_t keep_before(const double* t, uint32_t first, uint32_t n, double deadline,
-                                                   uint32_t* hit, double* tau, uint32_t m) {
-  for (uint32_t l = 0; l < n; ++l)
-    if (t[l] < deadline) hit[m] = first + l, tau[m++] = t[l];
-  return m;
-}
-
-uint32_t contacts_before_at_now_sse2(const Kinematics* kin, const uint32_t* ids, uint32_t count,
-                                     const ContactProbe& p, double deadline, uint32_t* hit, double* tau) {
-  double all[contact_batch];
-  contact_times_body<true>(kin, ids, count, p, all);
-  return keep_before(all, 0, count, deadline, hit, tau, 0);
-}
-
 // near_candidates' test of one pair, float ops in the order of the AVX2 variant: false when it
 // cannot touch before the records' deadline.
 inline float image_distance(float a, float b, float edge) {
@@ -200,16 +185,6 @@ EDBD_AVX2 __m256d contact_times_avx2(const QuadraticBlock& g) {
   return _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(g.b, zero, _CMP_GE_OQ));
 }
 
-// cannot_touch_before (prediction.hpp) in every lane, with the same operations.
-EDBD_AVX2 bool none_can_touch_avx2(const QuadraticBlock& g, __m256d reach) {
-  const __m256d closing = _mm256_sub_pd(_mm256_setzero_pd(), g.b);
-  const __m256d in_range = _mm256_and_pd(_mm256_cmp_pd(closing, _mm256_set1_pd(0x1p-500), _CMP_GE_OQ),
-                                         _mm256_cmp_pd(closing, _mm256_set1_pd(0x1p500), _CMP_LE_OQ));
-  const __m256d far = _mm256_cmp_pd(g.c, _mm256_mul_pd(_mm256_add_pd(closing, closing), reach), _CMP_GT_OQ);
-  const __m256d receding = _mm256_cmp_pd(g.b, _mm256_setzero_pd(), _CMP_GE_OQ);
-  return _mm256_movemask_pd(_mm256_or_pd(receding, _mm256_and_pd(in_range, far))) == 0xF;
-}
-
 // Candidates k .. k+3; past the end, candidate ids[0] fills the lanes (results unused).
 EDBD_AVX2 void block_records(const Kinematics* kin, const uint32_t* ids, uint32_t count, uint32_t k,
                              const Kinematics* (&q)[4]) {
@@ -253,23 +228,6 @@ __attribute__((target("avx2"))) EarliestContact earliest_contact_avx2(const Kine
   for (int l = 1; l < 4; ++l)
     if (b[l] < e.tau || (b[l] == e.tau && static_cast<uint32_t>(x[l]) < e.index)) e = {b[l], static_cast<uint32_t>(x[l])};
   return e;
-}
-
-__attribute__((target("avx2"))) uint32_t contacts_before_at_now_avx2(const Kinematics* kin, const uint32_t* ids,
-                                                                     uint32_t count, const ContactProbe& p,
-                                                                     double deadline, uint32_t* hit, double* tau) {
-  const __m256d reach = _mm256_set1_pd(rejection_reach(deadline));
-  uint32_t m = 0;
-  for (uint32_t k = 0; k < count; k += 4) {
-    const Kinematics* q[4];
-    block_records(kin, ids, count, k, q);
-    const QuadraticBlock g = quadratic_block_avx2<true>(q, p);
-    if (none_can_touch_avx2(g, reach)) continue;
-    alignas(32) double out[4];
-    _mm256_store_pd(out, contact_times_avx2(g));
-    m = keep_before(out, k, count - k < 4 ? count - k : 4, deadline, hit, tau, m);
-  }
-  return m;
 }
 
 __attribute__((target("avx2"))) void pair_times_at_now_avx2(const Kinematics* kin, const uint32_t* first,
@@ -340,10 +298,10 @@ __attribute__((target("avx2"))) NearCandidates near_candidates_avx2(const NearRe
 #endif
 
 const ContactKernels sse2_kernels{"sse2", contact_times_at_now_sse2, earliest_contact_sse2,
-                                  contacts_before_at_now_sse2, near_candidates_sse2, pair_times_at_now_sse2};
+                                  near_candidates_sse2, pair_times_at_now_sse2};
 #ifdef EDBD_HAVE_AVX2_VARIANT
 const ContactKernels avx2_kernels{"avx2", contact_times_at_now_avx2, earliest_contact_avx2,
-                                  contacts_before_at_now_avx2, near_candidates_avx2, pair_times_at_now_avx2};
+                                  near_candidates_avx2, pair_times_at_now_avx2};
 #endif
 
 }  // namespace

@@ -53,15 +53,6 @@ struct EarliestContact {
 using EarliestContactKernel = EarliestContact (*)(const Kinematics* kin, const uint32_t* ids,
                                                   uint32_t count, const ContactProbe& probe,
                                                   double deadline);
-// contacts_before_at_now: the candidates (all at probe.now, count <= contact_batch) whose
-// contact time tau[k] is below `deadline`, compacted in list order: hit[m] = k and tau[m] for m
-// below the returned number. The AVX2 variant skips the square root and division of blocks of
-// four candidates that cannot touch before the deadline (cannot_touch_before, prediction.hpp);
-// the times given are those of contact_times in every variant.
-using ContactsBeforeKernel = uint32_t (*)(const Kinematics* kin, const uint32_t* ids, uint32_t count,
-                                          const ContactProbe& probe, double deadline, uint32_t* hit,
-                                          double* tau);
-
 // Pre-filter of the bulk re-prediction (Simulation::predict_all: all particles at one time, one
 // deadline T): a 16-byte record per particle, the position in float and a reach e_i >= a_i + s_i +
 // s_i^2 / (2 a_i), s_i >= |v_i| T, plus rounding margins (near_record). near_candidates
@@ -70,7 +61,7 @@ using ContactsBeforeKernel = uint32_t (*)(const Kinematics* kin, const uint32_t*
 // kept[m] = ids[k] for m below the number kept (both arrays need room for count + 7 entries); the
 // later candidates are counted in `considered`. 22 kB of records for N = 1372 (the 64-byte ones
 // take 88 kB); 8 pairs per AVX2 vector, no branch on the outcome. A dropped pair has contact time
-// tau >= T as contacts_before_at_now and pair_times_at_now compute it, so the contacts of the kept
+// tau >= T as contact_times and pair_times_at_now compute it, so the contacts of the kept
 // pairs before T are those of all, bit for bit.
 //
 // Proof. u = 2^-24 and eps = 2^-53 (unit roundoffs), S = a_i + a_j, U = |v_i| + |v_j| (exact
@@ -128,7 +119,6 @@ struct ContactKernels {
   const char* name;
   ContactTimesKernel times_at_now;                // all candidates at probe.now
   EarliestContactKernel earliest_after_free_flight;
-  ContactsBeforeKernel contacts_before_at_now;
   NearCandidatesKernel near_candidates;
   PairTimesKernel pair_times_at_now;
 };

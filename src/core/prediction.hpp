@@ -34,23 +34,6 @@ inline double predict_collision_before(const Vec3& dr, const Vec3& dv, double si
   return c / (-b + std::sqrt(disc));
 }
 
-// Conservative rejection before the square root, for batched prediction (contact_kernel.hpp):
-// with b = dr.dv and c = |dr|^2 - sigma^2 as predict_collision computes them and
-// reach = rejection_reach(deadline), cannot_touch_before(b, c, reach) is true only if
-// predict_collision(dr, dv, sigma), computed in floating point, is >= deadline. Proof: for b < 0
-// and c > 0, disc = fl(fl(b b) - fl(|dv|^2 c)) <= fl(b b), and sqrt(fl(b b)) = |b| (no underflow
-// or overflow for 2^-500 <= -b <= 2^500), so the denominator fl(sqrt(disc) - b) <= 2|b| and
-// tau >= fl(c/(2|b|)); c > fl(2|b| reach) with reach >= deadline (1 + 2^-40)(1 - 2^-53) then
-// gives tau >= deadline (1 + 2^-40)(1 - 2^-53)^3 > deadline. Deadlines below 2^-500 (products
-// near underflow) reject receding pairs only.
-inline double rejection_reach(double deadline) {
-  return deadline < 0x1p-500 ? infinity : deadline * (1.0 + 0x1p-40);
-}
-inline bool cannot_touch_before(double b, double c, double reach) {
-  const double closing = -b;
-  return b >= 0.0 || (closing >= 0x1p-500 && closing <= 0x1p500 && c > 2.0 * closing * reach);
-}
-
 // Growing spheres (Lubachevsky-Stillinger compression, physics.md sec. 5): the contact distance
 // grows linearly, sigma(now + tau) = sigma + sigma_rate tau (sigma_rate >= 0). The gap
 // f(tau) = |dr + dv tau|^2 - (sigma + sigma_rate tau)^2 = A tau^2 + 2 B tau + C with

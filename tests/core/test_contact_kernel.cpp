@@ -144,49 +144,13 @@ TEST_CASE("contact kernel: ties go to the first candidate in list order", "[cont
   }
 }
 
-TEST_CASE("contact kernel: contacts before a deadline are exactly the scalar predictions below it", "[contact kernel]") {
-  // contacts_before_at_now must return, in list order and bit for bit, every candidate whose
-  // scalar prediction lies before the deadline and no other: its rejection of blocks without a
-  // possible contact may never drop one.
-  int compared = 0, mismatches = 0, kept = 0;
-  for (uint64_t seed = 1; seed <= 600; ++seed) {
-    const uint32_t count = 1 + static_cast<uint32_t>(seed % contact_batch);
-    const Scene s = make_scene(seed, count, true);
-    std::vector<double> times;
-    for (uint32_t j : s.ids) times.push_back(oracle(s, j, true));
-    for (const ContactKernels& v : available_contact_kernels()) {
-      // deadlines at, just above and just below the candidates' times, and none
-      std::vector<double> deadlines{infinity, 0.0, 1e-3, 0.05};
-      for (double t : times)
-        if (std::isfinite(t)) deadlines.insert(deadlines.end(), {t, std::nextafter(t, infinity), std::nextafter(t, 0.0)});
-      for (double deadline : deadlines) {
-        uint32_t hit[contact_batch];
-        double tau[contact_batch];
-        const uint32_t m = v.contacts_before_at_now(s.kin.data(), s.ids.data(), count, s.probe, deadline, hit, tau);
-        uint32_t expected = 0;
-        bool same = true;
-        for (uint32_t k = 0; k < count; ++k) {
-          if (!(times[k] < deadline)) continue;
-          same = same && expected < m && hit[expected] == k && same_bits(tau[expected], times[k]);
-          ++expected;
-        }
-        ++compared;
-        kept += m;
-        if (!same || m != expected) ++mismatches;
-      }
-    }
-  }
-  INFO(compared << " calls, " << kept << " contacts kept");
-  CHECK(mismatches == 0);
-  CHECK(kept > 5000);
-}
-
 TEST_CASE("contact kernel: the pre-filter drops only pairs without a contact before the deadline", "[contact kernel]") {
   // Random scenes (near contact, across the periodic boundary, unequal radii, some head-on pairs
   // whose contact falls just before or after the deadline) with the probe among the records: every
-  // later candidate that near_candidates drops has a scalar time >= the deadline, and the contacts
-  // of the kept pairs (pair_times_at_now) before the deadline are those of contacts_before_at_now
-  // on all later candidates, in list order and bit for bit; every variant keeps the same pairs.
+  // later candidate that near_candidates drops has a scalar time >= the deadline, and the times of
+  // the kept pairs (pair_times_at_now) are the scalar predictions bit for bit, so the contacts
+  // before the deadline are those of all later candidates, in list order; every variant keeps the
+  // same pairs.
   int calls = 0, mismatches = 0, dropped = 0, hits = 0, boundary_hits = 0;
   for (uint64_t seed = 1; seed <= 400; ++seed) {
     const uint32_t count = 1 + static_cast<uint32_t>(seed % contact_batch);
@@ -219,8 +183,8 @@ TEST_CASE("contact kernel: the pre-filter drops only pairs without a contact bef
       std::vector<uint32_t> reference;
       for (const ContactKernels& v : available_contact_kernels()) {
         ++calls;
-        uint32_t kept_self[contact_batch + 8], kept[contact_batch + 8], hit[contact_batch];
-        double tau[contact_batch + 3], all_tau[contact_batch];
+        uint32_t kept_self[contact_batch + 8], kept[contact_batch + 8];
+        double tau[contact_batch + 3];
         const NearCandidates c = v.near_candidates(near.data(), ids.data(), count, self, static_cast<float>(s.box.edge),
                                                    kept_self, kept);
         const std::vector<uint32_t> kept_ids(kept, kept + c.kept);
@@ -236,18 +200,17 @@ TEST_CASE("contact kernel: the pre-filter drops only pairs without a contact bef
           same = same && !(oracle_time(later[k]) < deadline);
         }
         v.pair_times_at_now(kin.data(), kept_self, kept, c.kept, s.box.edge, tau);
-        const uint32_t m = v.contacts_before_at_now(kin.data(), later.data(), static_cast<uint32_t>(later.size()),
-                                                    s.probe, deadline, hit, all_tau);
-        uint32_t h = 0;
+        std::vector<uint32_t> contacts, expected;  // before the deadline: kept pairs, all later ones
+        for (uint32_t j : later)
+          if (oracle_time(j) < deadline) expected.push_back(j);
         for (uint32_t k = 0; k < c.kept; ++k) {
           same = same && same_bits(tau[k], oracle_time(kept[k]));
           if (!(tau[k] < deadline)) continue;
-          same = same && h < m && later[hit[h]] == kept[k] && same_bits(all_tau[h], tau[k]);
-          ++h;
+          contacts.push_back(kept[k]);
           ++hits;
           boundary_hits += deadline == t_edge && tau[k] > 0.9 * deadline;
         }
-        if (!same || h != m) ++mismatches;
+        if (!same || contacts != expected) ++mismatches;
       }
     }
   }
