@@ -346,13 +346,14 @@ void Simulation::predict_all() {
   const uint32_t n = static_cast<uint32_t>(size());
   double latest = 0.0;  // no contact at or after the latest event time can become an event
   // The pre-filter's records (contact_kernel.hpp) for the deadline horizon_ - now_ >= latest (a
-  // list exit t with fl(now_ + t) < horizon_ has t < horizon_ - now_).
-  std::vector<NearRecord> scratch;  // the records are kept between redraws only with a bath
-  std::vector<NearRecord>& near = std::isfinite(options_.translational_redraw_interval) ? near_ : scratch;
-  near.resize(n);
+  // list exit t with fl(now_ + t) < horizon_ has t < horizon_ - now_). Only with a translational
+  // bath: without one this runs once, and a scratch array of records stayed resident (+16 B a
+  // particle at N = 1e6, c_scaling_1e6), so every later pair is kept instead.
+  const bool filtered = std::isfinite(options_.translational_redraw_interval);
+  if (filtered) near_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     advance(i, now_);
-    near[i] = near_record(kin_[i], horizon_ - now_, box_.edge);
+    if (filtered) near_[i] = near_record(kin_[i], horizon_ - now_, box_.edge);
     event_time_[i] = list_exit_time(i);  // relative to now_ until the end
     event_partner_[i] = n;
     if (!(now_ + event_time_[i] < horizon_)) event_time_[i] = horizon_ - now_, event_partner_[i] = no_event;
@@ -383,10 +384,15 @@ void Simulation::predict_all() {
     const uint32_t count = neighbours_.count(i);
     for (uint32_t k = 0; k < count; k += contact_batch) {
       if (m + contact_batch > buffer) flush();
-      const NearCandidates c = kernels.near_candidates(near.data(), ids + k, std::min(count - k, contact_batch), i,
-                                                       edge, first + m, second + m);
-      counters_.pair_checks += c.considered;
-      m += c.kept;
+      const uint32_t batch = std::min(count - k, contact_batch);
+      if (filtered) {
+        const NearCandidates c = kernels.near_candidates(near_.data(), ids + k, batch, i, edge, first + m, second + m);
+        counters_.pair_checks += c.considered;
+        m += c.kept;
+        continue;
+      }
+      for (uint32_t l = 0; l < batch; ++l)
+        if (ids[k + l] > i) first[m] = i, second[m] = ids[k + l], ++m, ++counters_.pair_checks;
     }
   }
   flush();
