@@ -321,6 +321,27 @@ constexpr ZigguratTables make_tables() noexcept {
 
 inline constexpr ziggurat_detail::ZigguratTables ziggurat_tables = ziggurat_detail::make_tables();
 
+namespace ziggurat_detail {
+// The parts of one trial of RandomStream::normal() on its word u (layer i = u & 0xFF, k = u >> 11):
+// step 1's candidate x = fl(k w_i) and its test k < kmax_i, the sign bit 8 of u, and step 3, the
+// wedge test of a layer i >= 1 with the next word.
+[[nodiscard]] constexpr double trial_x(std::uint64_t u) noexcept {
+  return static_cast<double>(static_cast<std::int64_t>(u >> 11)) * ziggurat_tables.layer[u & 0xFF].w;
+}
+[[nodiscard]] constexpr bool fast_accepts(std::uint64_t u) noexcept { return (u >> 11) < ziggurat_tables.layer[u & 0xFF].kmax; }
+// x >= 0 with the sign bit 8 of u.
+[[nodiscard]] constexpr double with_sign(double x, std::uint64_t u) noexcept {
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) | (u & 0x100) << 55);
+}
+// The wedge test accepts x if wedge_y(u, next) < wedge_bound(x).
+[[nodiscard]] constexpr double wedge_y(std::uint64_t u, std::uint64_t next) noexcept {
+  const auto& t = ziggurat_tables;
+  const auto i = static_cast<unsigned>(u & 0xFF);
+  return t.f[i] + u64_to_closed_open(next) * (t.f[i + 1] - t.f[i]);
+}
+[[nodiscard]] inline double wedge_bound(double x) noexcept { return std::exp(-0.5 * x * x); }
+}  // namespace ziggurat_detail
+
 // ------------------------------------------------------------------ RandomStream
 
 // A sequence of random numbers identified by (seed, stream, substream); see the layout above.
@@ -398,38 +419,28 @@ class RandomStream {
 
   // normal() with the first trial's word u given (normal_triple()); further trials draw from here.
   double normal(std::uint64_t u) {
-    const ziggurat_detail::ZigguratLayer& l = ziggurat_tables.layer[u & 0xFF];
-    const std::uint64_t k = u >> 11;
-    if (k < l.kmax) [[likely]]
-      return with_sign(static_cast<double>(static_cast<std::int64_t>(k)) * l.w, u);
+    if (ziggurat_detail::fast_accepts(u)) [[likely]]
+      return ziggurat_detail::with_sign(ziggurat_detail::trial_x(u), u);
     return normal_slow(u);
   }
 
  private:
-  // x >= 0 with the sign bit 8 of u.
-  static double with_sign(double x, std::uint64_t u) noexcept {
-    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) | (u & 0x100) << 55);
-  }
-
   // Steps 2 and 3 of normal() for the rejected first word u, then further trials until one is
   // accepted. Out of line, so that the fast path inlines small.
   [[gnu::noinline]] double normal_slow(std::uint64_t u) {
-    const auto& t = ziggurat_tables;
+    using namespace ziggurat_detail;
     for (;;) {
-      const unsigned i = static_cast<unsigned>(u & 0xFF);
-      const std::uint64_t k = u >> 11;
-      const double x = static_cast<double>(static_cast<std::int64_t>(k)) * t.layer[i].w;
-      if (k < t.layer[i].kmax) return with_sign(x, u);
-      if (i == 0) {
+      const double x = trial_x(u);
+      if (fast_accepts(u)) return with_sign(x, u);
+      if ((u & 0xFF) == 0) {
         double a, b;
         do {
-          a = -std::log(u64_to_open_closed(next_u64())) / ziggurat_detail::r;
+          a = -std::log(u64_to_open_closed(next_u64())) / r;
           b = -std::log(u64_to_open_closed(next_u64()));
         } while (!(b + b > a * a));
-        return with_sign(ziggurat_detail::r + a, u);
+        return with_sign(r + a, u);
       }
-      const double y = t.f[i] + u64_to_closed_open(next_u64()) * (t.f[i + 1] - t.f[i]);
-      if (y < std::exp(-0.5 * x * x)) return with_sign(x, u);
+      if (wedge_y(u, next_u64()) < wedge_bound(x)) return with_sign(x, u);
       u = next_u64();
     }
   }

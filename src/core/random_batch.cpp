@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -63,25 +64,44 @@ EDBD_AVX2 void philox4(__m256i (&c)[sets][4], const RoundKeys& keys) {
     }
 }
 
+// The layers of normal(u)'s fast path for a triple's first trials, whose k = b 2^21 (b = b_k, a
+// 32-bit word; random.hpp): b 2^21 < kmax_i <=> b < kb_i = ceil(kmax_i 2^-21), and
+// fl(b (w_i 2^21)) = fl((b 2^21) w_i) (w_i 2^21 is exact). kb_i is held as the bits of the double
+// 2^52 + kb_i, which compare as integers like 2^52 + b; one 16-byte record per layer.
+struct TripleLayer {
+  int64_t kb_bits;
+  double w;
+};
+constexpr int64_t two_pow_52_bits = 0x4330000000000000;
+
+constexpr std::array<TripleLayer, ziggurat_detail::layers> make_triple_layers() {
+  std::array<TripleLayer, ziggurat_detail::layers> t{};
+  for (int i = 0; i < ziggurat_detail::layers; ++i) {
+    const auto [kmax, w] = ziggurat_tables.layer[i];
+    const uint64_t kb = (kmax + (uint64_t{1} << 21) - 1) >> 21;
+    t[i] = {two_pow_52_bits + static_cast<int64_t>(kb), w * 0x1p21};
+  }
+  return t;
+}
+constexpr std::array<TripleLayer, ziggurat_detail::layers> triple_layers = make_triple_layers();
+
 // The first trial of normal k of four triples (random.hpp, normal triples) by normal(u)'s fast
 // path, from the streams' words b_k and b3 (lanes) and b3 stored in b3_words: x where accepted,
-// the lanes' acceptance (k 2^21 < kmax) in `accepted` (all ones). The layers are loaded as four
-// 16-byte records (kmax, w) (faster than gathers, notably on AMD cores).
+// the lanes' acceptance (b_k < kb) in `accepted` (all ones). The layers are loaded as four
+// 16-byte records (kb, w) (faster than gathers, notably on AMD cores).
 EDBD_AVX2 __m256d ziggurat_trial4(__m256i bk, __m256i b3, const uint64_t* b3_words, int k, __m256i& accepted) {
   const auto record = [&](int l) {
-    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(&ziggurat_tables.layer[(b3_words[l] >> (8 * k)) & 0xFFu]));
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(&triple_layers[(b3_words[l] >> (8 * k)) & 0xFFu]));
   };
   const __m256i even = _mm256_inserti128_si256(_mm256_castsi128_si256(record(0)), record(2), 1);  // lanes 0, 2
   const __m256i odd = _mm256_inserti128_si256(_mm256_castsi128_si256(record(1)), record(3), 1);   // lanes 1, 3
-  const __m256i kmax = _mm256_unpacklo_epi64(even, odd);
+  const __m256i kb = _mm256_unpacklo_epi64(even, odd);
   const __m256d w = _mm256_castsi256_pd(_mm256_unpackhi_epi64(even, odd));
-  const __m256i m = _mm256_and_si256(bk, _mm256_set1_epi64x(0xFFFFFFFF));
-  accepted = _mm256_cmpgt_epi64(kmax, _mm256_slli_epi64(m, 21));  // both below 2^63
-  // b_k < 2^32 as a double exactly (2^52 + b_k - 2^52); times 2^21 exactly, then times w: the
-  // double of k = b_k 2^21 times w, as normal(u) rounds it.
-  const __m256i magic = _mm256_set1_epi64x(0x4330000000000000);  // 2^52
-  const __m256d md = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(m, magic)), _mm256_castsi256_pd(magic));
-  const __m256d x = _mm256_mul_pd(_mm256_mul_pd(md, _mm256_set1_pd(0x1p21)), w);
+  // b_k < 2^32 as a double exactly: 2^52 + b_k (its bits: 2^52's high word, b_k) - 2^52
+  const __m256i magic = _mm256_set1_epi64x(two_pow_52_bits);
+  const __m256i m = _mm256_blend_epi32(bk, magic, 0b10101010);
+  accepted = _mm256_cmpgt_epi64(kb, m);
+  const __m256d x = _mm256_mul_pd(_mm256_sub_pd(_mm256_castsi256_pd(m), _mm256_castsi256_pd(magic)), w);
   const __m256i sign = _mm256_and_si256(_mm256_slli_epi64(b3, 39 - k), _mm256_set1_epi64x(INT64_MIN));  // bit 24 + k
   return _mm256_castsi256_pd(_mm256_or_si256(_mm256_castpd_si256(x), sign));
 }
@@ -96,19 +116,25 @@ EDBD_AVX2 void store_triples4(__m256d a, __m256d b, __m256d c, double* o) {
   _mm256_storeu_pd(o + 8, _mm256_blend_pd(_mm256_blend_pd(pa, pb, 0b0100), pc, 0b1001));  // c2 a3 b3 c3
 }
 
-// A stream with a rejected first trial, left for normal_triple(): its index in the batch, block 0.
-struct Rejected {
-  uint32_t index;
-  std::array<uint32_t, 4> block;
-};
-// The rejected streams of up to `chunk` streams are collected and completed after the vector
-// work, their blocks 1 in vector lanes too (interleaved, their long scalar chains slowed the
-// vector loop down, and a scalar RandomStream refill costs about four Philox blocks).
+// One chunk of up to `chunk` streams of the batch: their blocks 0, and the streams with a rejected
+// first trial, which are completed after the vector work (interleaved, their long scalar chains
+// slowed the vector loop down), their blocks 1 in vector lanes too (a scalar RandomStream refill
+// costs about four Philox blocks).
 constexpr uint32_t chunk = 256;
 
-struct RejectedList {
-  std::array<Rejected, chunk> item;
-  int size = 0;
+struct Chunk {
+  uint32_t begin;  // the batch index of its first stream
+  // word j of block 0 of stream begin + 4 s + l in the low half of block0[s][j][l]
+  alignas(32) uint64_t block0[chunk / 4][4][4];
+  std::array<uint32_t, chunk> rejected;  // batch indexes, size of them
+  uint32_t size = 0;
+
+  [[nodiscard]] std::array<uint32_t, 4> block(uint32_t index) const {
+    const auto& w = block0[(index - begin) / 4];
+    const uint32_t l = (index - begin) % 4;
+    return {static_cast<uint32_t>(w[0][l]), static_cast<uint32_t>(w[1][l]), static_cast<uint32_t>(w[2][l]),
+            static_cast<uint32_t>(w[3][l])};
+  }
 };
 
 // Counters (block, substream, stream) of four streams, one per 64-bit lane, in c[0 .. 3].
@@ -120,11 +146,13 @@ EDBD_AVX2 void set_counters(__m256i (&c)[4], __m256i block, __m256i substream, u
 }
 
 // Four triples of streams index, ..., index + 3 of the batch into o[0 .. 11] from their blocks 0
-// (b, the streams in the lanes) by the fast path of the three first trials; the streams among the
-// first `lanes` with a rejected trial go to `rejected` (the others are discarded).
-EDBD_AVX2 void triples4(uint32_t index, int lanes, const __m256i (&b)[4], double* o, RejectedList& rejected) {
-  alignas(32) uint64_t word[4][4];
-  for (int j = 0; j < 4; ++j) _mm256_store_si256(reinterpret_cast<__m256i*>(word[j]), b[j]);
+// (b, the streams in the lanes, which go to c.block0) by the fast path of the three first trials;
+// the streams among the first `lanes` with a rejected trial are listed in c.rejected (the others
+// are discarded). Without branches (a rejection per lane is unpredictable).
+EDBD_AVX2 void triples4(uint32_t index, int lanes, double* o, Chunk& c) {
+  const auto& word = c.block0[(index - c.begin) / 4];
+  __m256i b[4];
+  for (int j = 0; j < 4; ++j) b[j] = _mm256_load_si256(reinterpret_cast<const __m256i*>(word[j]));
   __m256i ok0, ok1, ok2;
   const __m256d x0 = ziggurat_trial4(b[0], b[3], word[3], 0, ok0);
   const __m256d x1 = ziggurat_trial4(b[1], b[3], word[3], 1, ok1);
@@ -132,17 +160,19 @@ EDBD_AVX2 void triples4(uint32_t index, int lanes, const __m256i (&b)[4], double
   store_triples4(x0, x1, x2, o);
   const unsigned ok = static_cast<unsigned>(
       _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_and_si256(_mm256_and_si256(ok0, ok1), ok2))));
-  for (int l = 0; l < std::min(lanes, 4); ++l)
-    if (!(ok >> l & 1u))
-      rejected.item[rejected.size++] = {index + static_cast<uint32_t>(l),
-                                        {static_cast<uint32_t>(word[0][l]), static_cast<uint32_t>(word[1][l]),
-                                         static_cast<uint32_t>(word[2][l]), static_cast<uint32_t>(word[3][l])}};
+  const unsigned listed = ~ok & ((1u << std::clamp(lanes, 0, 4)) - 1);
+  uint32_t size = c.size;
+  for (uint32_t l = 0; l < 4; ++l) {  // (size <= index - c.begin + l < chunk)
+    c.rejected[size] = index + l;
+    size += listed >> l & 1u;
+  }
+  c.size = size;
 }
 
 // The triples of streams index, ..., index + streams_per_step - 1 of the batch (substreams
 // first + index, ...) into o, as triples4.
 EDBD_AVX2 void triples_step(const RoundKeys& keys, uint64_t stream, uint32_t first, uint32_t index, int lanes,
-                            double* o, RejectedList& rejected) {
+                            double* o, Chunk& c) {
   __m256i b[sets][4];
   for (int s = 0; s < sets; ++s) {
     const auto f = static_cast<long long>(first + index + 4 * static_cast<uint32_t>(s));
@@ -150,34 +180,77 @@ EDBD_AVX2 void triples_step(const RoundKeys& keys, uint64_t stream, uint32_t fir
                  stream);  // block 0
   }
   philox4(b, keys);
-  for (int s = 0; s < sets; ++s) triples4(index + 4 * static_cast<uint32_t>(s), lanes - 4 * s, b[s], o + 12 * s, rejected);
+  for (int s = 0; s < sets; ++s)
+    for (int j = 0; j < 4; ++j)
+      _mm256_store_si256(reinterpret_cast<__m256i*>(c.block0[(index - c.begin) / 4 + s][j]), b[s][j]);
+  for (int s = 0; s < sets; ++s) triples4(index + 4 * static_cast<uint32_t>(s), lanes - 4 * s, o + 12 * s, c);
 }
 
-// normal_triple() of the rejected streams into out, from their blocks 0 and 1, streams_per_step
-// blocks 1 at a time.
+// A rejected stream's triple whose first trial of normal k alone failed the fast path, in a layer
+// i >= 1 (word u), continues as normal() does with the words c of block 1: the wedge test with
+// c0 c1 and, if that rejects, a new trial c2 c3 by the fast path. Both outcomes are computed first
+// and one is selected once the wedge bounds (std::exp) of all the streams of a step are known,
+// without branches (the wedge test goes either way about equally often).
+struct WedgeThenTrial {
+  double x, y;                         // the wedge test: accepted if y < wedge_bound(x)
+  uint64_t if_accepted, if_rejected;   // the signed normals' bits
+  bool trial_ok;                       // the new trial passes the fast path
+  bool applies;                        // (the caller's flag: one failed first trial, not in the tail)
+
+  WedgeThenTrial() = default;  // (uninitialised, as arrays of them are filled one by one)
+  WedgeThenTrial(uint64_t u, const std::array<uint32_t, 4>& c, bool applies_) : applies(applies_) {
+    using namespace ziggurat_detail;
+    const uint64_t next = c[0] | uint64_t{c[1]} << 32, u2 = c[2] | uint64_t{c[3]} << 32;
+    x = trial_x(u);
+    y = wedge_y(u, next);
+    if_accepted = std::bit_cast<uint64_t>(with_sign(x, u));
+    if_rejected = std::bit_cast<uint64_t>(with_sign(trial_x(u2), u2));
+    trial_ok = fast_accepts(u2);
+  }
+};
+
+// The rejected normals of the chunk's rejected streams into out (the vector work has stored the
+// accepted ones), from their blocks 0 and 1, streams_per_step blocks 1 at a time: by
+// WedgeThenTrial where it applies and its new trial is not needed or passes (about 97 % of the
+// streams), else by normal_triple().
 EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t stream, uint32_t first,
-                                 const RejectedList& rejected, double* out) {
-  for (int j0 = 0; j0 < rejected.size; j0 += static_cast<int>(streams_per_step)) {
-    const auto item = [&](int j) { return rejected.item[std::min(j, rejected.size - 1)]; };
+                                 const Chunk& c, double* out) {
+  for (uint32_t j0 = 0; j0 < c.size; j0 += streams_per_step) {
+    const uint32_t n = std::min(c.size - j0, streams_per_step);
+    const auto substream = [&](uint32_t j) { return first + c.rejected[j0 + std::min(j, n - 1)]; };
     __m256i b[sets][4];
-    for (int s = 0; s < sets; ++s) {
-      const int j = j0 + 4 * s;
+    for (uint32_t s = 0; s < sets; ++s)
       set_counters(b[s], _mm256_set1_epi64x(1),
-                   _mm256_set_epi64x(first + item(j + 3).index, first + item(j + 2).index, first + item(j + 1).index,
-                                     first + item(j).index),
+                   _mm256_set_epi64x(substream(4 * s + 3), substream(4 * s + 2), substream(4 * s + 1), substream(4 * s)),
                    stream);  // block 1
-    }
     philox4(b, keys);
     alignas(32) uint64_t word[sets][4][4];
     for (int s = 0; s < sets; ++s)
       for (int w = 0; w < 4; ++w) _mm256_store_si256(reinterpret_cast<__m256i*>(word[s][w]), b[s][w]);
-    for (int j = j0; j < std::min(rejected.size, j0 + static_cast<int>(streams_per_step)); ++j) {
-      const auto& w = word[(j - j0) / 4];
-      const int l = (j - j0) % 4;
-      const Rejected& r = rejected.item[j];
-      const std::array<uint32_t, 4> block1{static_cast<uint32_t>(w[0][l]), static_cast<uint32_t>(w[1][l]),
-                                           static_cast<uint32_t>(w[2][l]), static_cast<uint32_t>(w[3][l])};
-      normal_triple(r.block, RandomStream(seed, stream, first + r.index, 1, block1), out + 3 * std::size_t{r.index});
+    const auto block1 = [&](uint32_t j) {
+      const auto& w = word[j / 4];
+      return std::array<uint32_t, 4>{static_cast<uint32_t>(w[0][j % 4]), static_cast<uint32_t>(w[1][j % 4]),
+                                     static_cast<uint32_t>(w[2][j % 4]), static_cast<uint32_t>(w[3][j % 4])};
+    };
+    WedgeThenTrial wt[streams_per_step];
+    int failed_k[streams_per_step];
+    for (uint32_t j = 0; j < n; ++j) {
+      const std::array<uint32_t, 4> block0 = c.block(c.rejected[j0 + j]);
+      unsigned failed = 0;
+      for (int k = 0; k < 3; ++k) failed |= unsigned{!ziggurat_detail::fast_accepts(triple_trial_word(block0, k))} << k;
+      failed_k[j] = std::countr_zero(failed);  // failed != 0
+      const uint64_t u = triple_trial_word(block0, failed_k[j]);
+      wt[j] = WedgeThenTrial(u, block1(j), std::has_single_bit(failed) && (u & 0xFF) != 0);
+    }
+    double bound[streams_per_step];
+    for (uint32_t j = 0; j < n; ++j) bound[j] = ziggurat_detail::wedge_bound(wt[j].x);
+    for (uint32_t j = 0; j < n; ++j) {
+      const uint32_t index = c.rejected[j0 + j];
+      double* o = out + 3 * std::size_t{index};
+      const uint64_t accepted = uint64_t{0} - (wt[j].y < bound[j]);  // all ones if the wedge test accepts
+      o[failed_k[j]] = std::bit_cast<double>((wt[j].if_accepted & accepted) | (wt[j].if_rejected & ~accepted));
+      if (!(wt[j].applies && (accepted || wt[j].trial_ok))) [[unlikely]]
+        normal_triple(c.block(index), RandomStream(seed, stream, first + index, 1, block1(j)), o);
     }
   }
 }
@@ -188,16 +261,17 @@ __attribute__((target("avx2"))) void normal_triples_avx2(uint64_t seed, uint64_t
   const RoundKeys keys = round_keys(seed);
   for (uint32_t c = 0; c < count; c += chunk) {
     const uint32_t end = std::min(count, c + chunk);
-    RejectedList rejected;
+    Chunk ch;
+    ch.begin = c;
     uint32_t l = c;
     for (; end - l >= streams_per_step; l += streams_per_step)
-      triples_step(keys, stream, first, l, streams_per_step, out + 3 * std::size_t{l}, rejected);
+      triples_step(keys, stream, first, l, streams_per_step, out + 3 * std::size_t{l}, ch);
     if (l < end) {  // the last, partial step
       double rest[3 * streams_per_step];
-      triples_step(keys, stream, first, l, static_cast<int>(end - l), rest, rejected);
+      triples_step(keys, stream, first, l, static_cast<int>(end - l), rest, ch);
       std::copy_n(rest, 3 * (end - l), out + 3 * std::size_t{l});
     }
-    complete_rejected(seed, keys, stream, first, rejected, out);
+    complete_rejected(seed, keys, stream, first, ch, out);
   }
 }
 #endif
