@@ -85,6 +85,19 @@ constexpr std::array<TripleLayer, ziggurat_detail::layers> make_triple_layers() 
 }
 constexpr std::array<TripleLayer, ziggurat_detail::layers> triple_layers = make_triple_layers();
 
+// kb_i is the least b with b 2^21 >= kmax_i, and w_i 2^21 scales back exactly, in every layer.
+constexpr bool triple_layers_exact() {
+  for (int i = 0; i < ziggurat_detail::layers; ++i) {
+    const auto [kmax, w] = ziggurat_tables.layer[i];
+    const auto kb = static_cast<uint64_t>(triple_layers[i].kb_bits - two_pow_52_bits);
+    if (kb > (uint64_t{1} << 32) || (kb << 21) < kmax || (kb > 0 && ((kb - 1) << 21) >= kmax) ||
+        triple_layers[i].w * 0x1p-21 != w)
+      return false;
+  }
+  return true;
+}
+static_assert(triple_layers_exact());
+
 // The first trial of normal k of four triples (random.hpp, normal triples) by normal(u)'s fast
 // path, from the streams' words b_k and b3 (lanes) and b3 stored in b3_words: x where accepted,
 // the lanes' acceptance (b_k < kb) in `accepted` (all ones). The layers are loaded as four
@@ -247,9 +260,10 @@ EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t 
     for (uint32_t j = 0; j < n; ++j) {
       const uint32_t index = c.rejected[j0 + j];
       double* o = out + 3 * std::size_t{index};
-      const uint64_t accepted = uint64_t{0} - (wt[j].y < bound[j]);  // all ones if the wedge test accepts
+      const bool wedge = wt[j].y < bound[j];
+      const uint64_t accepted = uint64_t{0} - wedge;  // all ones if the wedge test accepts
       o[failed_k[j]] = std::bit_cast<double>((wt[j].if_accepted & accepted) | (wt[j].if_rejected & ~accepted));
-      if (!(wt[j].applies && (accepted || wt[j].trial_ok))) [[unlikely]]
+      if (!(wt[j].applies & (wedge | wt[j].trial_ok))) [[unlikely]]  // (& |: no branch on the wedge test)
         normal_triple(c.block(index), RandomStream(seed, stream, first + index, 1, block1(j)), o);
     }
   }
