@@ -328,7 +328,9 @@ namespace ziggurat_detail {
 [[nodiscard]] constexpr double trial_x(std::uint64_t u) noexcept {
   return static_cast<double>(static_cast<std::int64_t>(u >> 11)) * ziggurat_tables.layer[u & 0xFF].w;
 }
-[[nodiscard]] constexpr bool fast_accepts(std::uint64_t u) noexcept { return (u >> 11) < ziggurat_tables.layer[u & 0xFF].kmax; }
+[[nodiscard]] constexpr bool fast_accepts(std::uint64_t u) noexcept {
+  return (u >> 11) < ziggurat_tables.layer[u & 0xFF].kmax;
+}
 // x >= 0 with the sign bit 8 of u.
 [[nodiscard]] constexpr double with_sign(double x, std::uint64_t u) noexcept {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) | (u & 0x100) << 55);

@@ -202,8 +202,8 @@ EDBD_AVX2 void triples_step(const RoundKeys& keys, uint64_t stream, uint32_t fir
 // A rejected stream's triple whose first trial of normal k alone failed the fast path, in a layer
 // i >= 1 (word u), continues as normal() does with the words c of block 1: the wedge test with
 // c0 c1 and, if that rejects, a new trial c2 c3 by the fast path. Both outcomes are computed first
-// and one is selected once the wedge bounds (std::exp) of all the streams of a step are known,
-// without branches (the wedge test goes either way about equally often).
+// and one is selected once the wedge bounds (std::exp) of up to streams_per_step such streams are
+// known, without branches (the wedge test goes either way about equally often).
 struct WedgeThenTrial {
   double x, y;                         // the wedge test: accepted if y < wedge_bound(x)
   uint64_t if_accepted, if_rejected;   // the signed normals' bits
@@ -225,7 +225,7 @@ struct WedgeThenTrial {
 // The rejected normals of the chunk's rejected streams into out (the vector work has stored the
 // accepted ones), from their blocks 0 and 1, streams_per_step blocks 1 at a time: by
 // WedgeThenTrial where it applies and its new trial is not needed or passes (about 97 % of the
-// streams), else by normal_triple().
+// streams), else by normal_triple() (which overwrites the selected value then).
 EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t stream, uint32_t first,
                                  const Chunk& c, double* out) {
   for (uint32_t j0 = 0; j0 < c.size; j0 += streams_per_step) {
@@ -250,7 +250,8 @@ EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t 
     for (uint32_t j = 0; j < n; ++j) {
       const std::array<uint32_t, 4> block0 = c.block(c.rejected[j0 + j]);
       unsigned failed = 0;
-      for (int k = 0; k < 3; ++k) failed |= unsigned{!ziggurat_detail::fast_accepts(triple_trial_word(block0, k))} << k;
+      for (int k = 0; k < 3; ++k)
+        failed |= unsigned{!ziggurat_detail::fast_accepts(triple_trial_word(block0, k))} << k;
       failed_k[j] = std::countr_zero(failed);  // failed != 0
       const uint64_t u = triple_trial_word(block0, failed_k[j]);
       wt[j] = WedgeThenTrial(u, block1(j), std::has_single_bit(failed) && (u & 0xFF) != 0);
