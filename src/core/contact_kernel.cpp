@@ -95,6 +95,14 @@ NearCandidates near_candidates_sse2(const NearRecord* near, const uint32_t* ids,
   return c;
 }
 
+uint32_t near_pairs_sse2(const NearRecord* near, const uint32_t* first, const uint32_t* second, uint32_t count,
+                         float edge, uint32_t* kept_first, uint32_t* kept_second) {
+  uint32_t kept = 0;
+  for (uint32_t k = 0; k < count; ++k)
+    if (near_keeps(near[first[k]], near[second[k]], edge)) kept_first[kept] = first[k], kept_second[kept++] = second[k];
+  return kept;
+}
+
 void pair_times_at_now_sse2(const Kinematics* kin, const uint32_t* first, const uint32_t* second, uint32_t count,
                             double box_edge, double* tau) {
   for (uint32_t k = 0; k < count; ++k) {
@@ -260,48 +268,84 @@ EDBD_AVX2 __m256 image_distance_avx2(__m256 a, __m256 b, __m256 edge, __m256 sig
   const __m256 d = _mm256_andnot_ps(sign, _mm256_sub_ps(a, b));
   return _mm256_min_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(d, edge)), d);  // e < d ? e : d
 }
+// The columns of the records of 8 particles, or of one broadcast.
+struct NearLanes {
+  __m256 x, y, z, reach;
+};
+EDBD_AVX2 NearLanes near_lanes(const NearRecord* near, __m256i id) {
+  alignas(32) uint32_t j[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(j), id);
+  __m256 r[4];  // records l and l + 4
+  for (int l = 0; l < 4; ++l)
+    r[l] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(&near[j[l]].x)), _mm_load_ps(&near[j[l + 4]].x), 1);
+  const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+  const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+  return {_mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xEE), _mm256_shuffle_ps(t1, t3, 0x44),
+          _mm256_shuffle_ps(t1, t3, 0xEE)};
+}
+// near_keeps lane by lane (all bits set where kept).
+EDBD_AVX2 __m256 near_keeps_avx2(const NearLanes& p, const NearLanes& q, __m256 edge) {
+  const __m256 sign = _mm256_set1_ps(-0.0f);
+  const __m256 mx = image_distance_avx2(p.x, q.x, edge, sign), my = image_distance_avx2(p.y, q.y, edge, sign);
+  const __m256 mz = image_distance_avx2(p.z, q.z, edge, sign), reach = _mm256_add_ps(p.reach, q.reach);
+  const __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(mx, mx), _mm256_mul_ps(my, my)), _mm256_mul_ps(mz, mz));
+  return _mm256_cmp_ps(d2, _mm256_mul_ps(reach, reach), _CMP_NGT_UQ);
+}
+// The pairs (a, b) of the lanes set in keep, moved to the front and stored (all 8 lanes); returns
+// how many.
+EDBD_AVX2 uint32_t store_kept(__m256 keep, __m256i a, __m256i b, uint32_t* kept_a, uint32_t* kept_b) {
+  const auto mask = static_cast<unsigned>(_mm256_movemask_ps(keep));
+  const __m256i front = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(lanes_of.lanes[mask])));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept_a), _mm256_permutevar8x32_epi32(a, front));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept_b), _mm256_permutevar8x32_epi32(b, front));
+  return static_cast<uint32_t>(__builtin_popcount(mask));
+}
+// The lanes of the 8 entries from k on (ids 0 past the end).
+EDBD_AVX2 __m256i valid_lanes(uint32_t count, uint32_t k) {
+  const int left = static_cast<int>(count - k < 8 ? count - k : 8);
+  return _mm256_cmpgt_epi32(_mm256_set1_epi32(left), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+}
+EDBD_AVX2 __m256i load_ids(const uint32_t* ids, __m256i valid) {
+  return _mm256_maskload_epi32(reinterpret_cast<const int*>(ids), valid);
+}
+
 __attribute__((target("avx2"))) NearCandidates near_candidates_avx2(const NearRecord* near, const uint32_t* ids,
                                                                     uint32_t count, uint32_t self, float box_edge,
                                                                     uint32_t* kept_self, uint32_t* kept) {
-  const NearRecord& p = near[self];
-  const __m256 px = _mm256_set1_ps(p.x), py = _mm256_set1_ps(p.y), pz = _mm256_set1_ps(p.z);
-  const __m256 pr = _mm256_set1_ps(p.reach), edge = _mm256_set1_ps(box_edge), sign = _mm256_set1_ps(-0.0f);
-  const __m256i me = _mm256_set1_epi32(static_cast<int>(self)), lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const NearRecord& r = near[self];
+  const NearLanes p{_mm256_set1_ps(r.x), _mm256_set1_ps(r.y), _mm256_set1_ps(r.z), _mm256_set1_ps(r.reach)};
+  const __m256 edge = _mm256_set1_ps(box_edge);
+  const __m256i me = _mm256_set1_epi32(static_cast<int>(self));
   NearCandidates c{0, 0};
   for (uint32_t k = 0; k < count; k += 8) {
-    const int left = static_cast<int>(count - k < 8 ? count - k : 8);
-    const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(left), lanes);
-    const __m256i id = _mm256_maskload_epi32(reinterpret_cast<const int*>(ids + k), valid);  // 0 past the end
-    alignas(32) uint32_t j[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(j), id);
-    __m256 r[4];  // records l and l + 4
-    for (int l = 0; l < 4; ++l)
-      r[l] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(&near[j[l]].x)), _mm_load_ps(&near[j[l + 4]].x), 1);
-    const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
-    const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
-    const __m256 mx = image_distance_avx2(px, _mm256_shuffle_ps(t0, t2, 0x44), edge, sign);
-    const __m256 my = image_distance_avx2(py, _mm256_shuffle_ps(t0, t2, 0xEE), edge, sign);
-    const __m256 mz = image_distance_avx2(pz, _mm256_shuffle_ps(t1, t3, 0x44), edge, sign);
-    const __m256 reach = _mm256_add_ps(pr, _mm256_shuffle_ps(t1, t3, 0xEE));
-    const __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(mx, mx), _mm256_mul_ps(my, my)), _mm256_mul_ps(mz, mz));
+    const __m256i valid = valid_lanes(count, k), id = load_ids(ids + k, valid);
     const __m256 later = _mm256_castsi256_ps(_mm256_and_si256(valid, _mm256_cmpgt_epi32(id, me)));
-    const __m256 keep = _mm256_and_ps(later, _mm256_cmp_ps(d2, _mm256_mul_ps(reach, reach), _CMP_NGT_UQ));
-    const auto mask = static_cast<unsigned>(_mm256_movemask_ps(keep));
-    const __m256i front = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(lanes_of.lanes[mask])));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept + c.kept), _mm256_permutevar8x32_epi32(id, front));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept_self + c.kept), me);
-    c.kept += static_cast<uint32_t>(__builtin_popcount(mask));
+    c.kept += store_kept(_mm256_and_ps(later, near_keeps_avx2(p, near_lanes(near, id), edge)), me, id, kept_self + c.kept,
+                         kept + c.kept);
     c.considered += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(later))));
   }
   return c;
 }
+
+__attribute__((target("avx2"))) uint32_t near_pairs_avx2(const NearRecord* near, const uint32_t* first,
+                                                         const uint32_t* second, uint32_t count, float box_edge,
+                                                         uint32_t* kept_first, uint32_t* kept_second) {
+  const __m256 edge = _mm256_set1_ps(box_edge);
+  uint32_t kept = 0;
+  for (uint32_t k = 0; k < count; k += 8) {
+    const __m256i valid = valid_lanes(count, k), i = load_ids(first + k, valid), j = load_ids(second + k, valid);
+    const __m256 keep = _mm256_and_ps(_mm256_castsi256_ps(valid), near_keeps_avx2(near_lanes(near, i), near_lanes(near, j), edge));
+    kept += store_kept(keep, i, j, kept_first + kept, kept_second + kept);
+  }
+  return kept;
+}
 #endif
 
 const ContactKernels sse2_kernels{"sse2", contact_times_at_now_sse2, earliest_contact_sse2,
-                                  near_candidates_sse2, pair_times_at_now_sse2};
+                                  near_candidates_sse2, near_pairs_sse2, pair_times_at_now_sse2};
 #ifdef EDBD_HAVE_AVX2_VARIANT
 const ContactKernels avx2_kernels{"avx2", contact_times_at_now_avx2, earliest_contact_avx2,
-                                  near_candidates_avx2, pair_times_at_now_avx2};
+                                  near_candidates_avx2, near_pairs_avx2, pair_times_at_now_avx2};
 #endif
 
 }  // namespace

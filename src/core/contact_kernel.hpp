@@ -92,17 +92,54 @@ struct alignas(16) NearRecord {
   float x, y, z, reach;
 };
 static_assert(sizeof(NearRecord) == 16, "four floats");
-// The record of one particle (radius > 0) for the deadline T, with the reach of the proof.
-inline NearRecord near_record(const Kinematics& k, double deadline, double box_edge) {
+// The swept length s = |v| T (rounded up: the computed norm errs by less than 3 eps).
+inline double swept_length(const Kinematics& k, double deadline) {
+  return std::sqrt(k.velocity.squaredNorm()) * (1.0 + 0x1p-40) * deadline;
+}
+// The record of one particle (radius > 0) for the deadline T and a swept length s >= |v| T, with
+// the reach of the proof.
+inline NearRecord near_record(const Kinematics& k, double swept, double deadline, double box_edge) {
   const Vec3& r = k.position;
   const double p = std::max({std::fabs(r.x()), std::fabs(r.y()), std::fabs(r.z())});
-  // s >= |v| T: the computed norm errs by less than 3 eps
-  const double s = std::sqrt(k.velocity.squaredNorm()) * (1.0 + 0x1p-40) * deadline, a = k.radius;
+  const double s = swept, a = k.radius;
   const double e = (a + s + s * s / (2.0 * a)) * (1.0 + 0x1p-18) + 0x1p-20 * (p + 0.5 * box_edge);
   const bool bounded = deadline >= 0x1p-100 && deadline <= 0x1p100 && box_edge <= 0x1p40 && a >= 0x1p-40 &&
                        p <= 0x1p40 && e <= 0x1p40;
   return {static_cast<float>(r.x()), static_cast<float>(r.y()), static_cast<float>(r.z()),
           bounded ? static_cast<float>(e) : std::numeric_limits<float>::infinity()};
+}
+
+// Second-level list of the bulk re-prediction (Simulation::predict_all, "gap list"). At a build
+// time t_b every listed pair runs through the pre-filter with wide records: near_record with the
+// swept length B_i = fl(s_i + h), s_i that of t_b and h > 0 a slack; the kept pairs form the gap
+// list, and X_i(t_b) is kept as R_i. B_i is i's budget (infinity when its wide record is
+// unbounded: then all its pairs are on the list). A pair linked later (a list rebuild of one of
+// its ends) joins the list when these wide records of t_b keep it. At a later deadline T with
+// swept lengths s_i, a pair off the list has tau >= T when both ends pass within_gap_budget: an
+// unbounded budget, or a bounded record at T and s_i + delta_i + margins <= B_i, delta_i^2 =
+// displacement2 = |nearby_image(X_i - R_i)|^2 as computed, extent = max |component| of X_i and R_i.
+//
+// Proof. D = the torus distance of the stored positions: positions lie within L/4 of the box,
+// so D_x = min(|Delta_x|, ||Delta_x| - L|) of step (1) is its component. Y(s_i, s_j) = S + s_i + s_j
+// + (s_i^2 / a_i + s_j^2 / a_j) / 2 (>= X0 of step (1) when s_i >= |v_i| T), k(P_i, P_j) = sqrt(3)
+// 2^-50 (1 + 2^-20)(P_i + P_j + L), the kernel's error in step (1).
+// (5) For a pair dropped by the wide records, step (1) at t_b shows, before it subtracts the
+// kernel's error, D(t_b) > (1 + 2^-19) Y(B_i, B_j) + k: it uses only the s in the reach.
+// (6) The torus distance is a metric: D(t) >= D(t_b) - Delta_i - Delta_j, Delta_i the torus
+// distance of X_i(t) and R_i. The computed image difference d errs by at most 2 eps (|X_i| + |R_i| +
+// L) a component, so Delta_i <= |d| + 2^-50 (P_i + P_R + L), P_R = max |component| of R_i.
+// (7) within_gap_budget computes room = (B_i - 2^-40 (P + L))(1 - 2^-40) - s_i >= 0 and fl(|d|^2) <=
+// fl(room^2 (1 - 2^-40)); with at most four roundings of 2^-53 on each side, |d| < room (1 - 2^-42)
+// and room < B_i - s_i - 2^-41 (P + L), P = max(P_i, P_R) (B_i > 0). So B_i - s_i > Delta_i + (2^-41 -
+// 2^-49)(P + L) >= Delta_i + sqrt(3) 2^-50 (1 + 2^-20)(P_i + L / 2) (> 0).
+// Then (1 + 2^-19)(Y(B) - Y(s)) >= (B_i - s_i) + (B_j - s_j) (the squares only add), and D(t) >
+// (1 + 2^-19) Y(s_i, s_j) + k(P_i(t), P_j(t)): the kernel separation at T has |d| > (1 + 2^-19)
+// X0, the conclusion of step (1) with bounded records at T, and steps (2) - (4) give tau >= T.
+inline bool within_gap_budget(double budget, double swept, double displacement2, double extent, bool bounded,
+                              double box_edge) {
+  if (!(budget < std::numeric_limits<double>::infinity())) return true;
+  const double room = (budget - 0x1p-40 * (extent + box_edge)) * (1.0 - 0x1p-40) - swept;
+  return bounded && room >= 0.0 && displacement2 <= room * room * (1.0 - 0x1p-40);
 }
 struct NearCandidates {
   uint32_t considered, kept;
@@ -112,6 +149,10 @@ using NearCandidatesKernel = NearCandidates (*)(const NearRecord* near, const ui
                                                 uint32_t self, float box_edge, uint32_t* kept_self, uint32_t* kept);
 // pair_times_at_now: tau[k] for probe kin[first[k]] and candidate kin[second[k]], k < count, all at
 // one time: contact_times, bit for bit. tau needs room for count rounded up to a multiple of 4.
+// near_pairs: the pairs (first[k], second[k]), k < count, that near_candidates keeps, in order,
+// into kept_first and kept_second (room for count + 7 entries each); returns how many.
+using NearPairsKernel = uint32_t (*)(const NearRecord* near, const uint32_t* first, const uint32_t* second,
+                                     uint32_t count, float box_edge, uint32_t* kept_first, uint32_t* kept_second);
 using PairTimesKernel = void (*)(const Kinematics* kin, const uint32_t* first, const uint32_t* second, uint32_t count,
                                  double box_edge, double* tau);
 
@@ -120,6 +161,7 @@ struct ContactKernels {
   ContactTimesKernel times_at_now;                // all candidates at probe.now
   EarliestContactKernel earliest_after_free_flight;
   NearCandidatesKernel near_candidates;
+  NearPairsKernel near_pairs;
   PairTimesKernel pair_times_at_now;
 };
 // The variant chosen for this CPU.

@@ -19,6 +19,12 @@ class NeighbourLists {
   const uint32_t* end(uint32_t i) const { return begin(i) + count_[i]; }
   uint32_t count(uint32_t i) const { return count_[i]; }
   uint32_t capacity() const { return capacity_; }
+  // The pairs listed (each is in both lists).
+  uint64_t pairs() const {
+    uint64_t entries = 0;
+    for (uint16_t c : count_) entries += c;
+    return entries / 2;
+  }
 
   // Appends j to i's list only (restoring saved lists, which are symmetric as a whole).
   void append(uint32_t i, uint32_t j) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -311,6 +312,7 @@ void Simulation::rebuild_list(uint32_t i) {
   }
   list_centre_[i] = r;
   neighbours_.unlink_all(i);
+  gap_.mark_relisted(i);
   cells_.move(i, cells_.cell_at(list_centre_[i]));
   for_each_centre_within_reach(i, [i](uint32_t j) { return j != i; },
                                [&](uint32_t j) { neighbours_.link(i, j); });
@@ -340,68 +342,137 @@ void Simulation::predict(uint32_t i) {
   if (partner < n) partner_count_[i] = collision_count_[partner];
 }
 
+inline bool Simulation::within_gap_budget(uint32_t i, double swept) const {
+  const Vec3 &r = kin_[i].position, &c = gap_.reference[i];
+  const double extent = std::max({std::fabs(r.x()), std::fabs(r.y()), std::fabs(r.z()), std::fabs(c.x()),
+                                  std::fabs(c.y()), std::fabs(c.z())});
+  return edbd::within_gap_budget(gap_.budget[i], swept, box_.nearby_image(r - c).squaredNorm(), extent,
+                                 near_[i].reach < std::numeric_limits<float>::infinity(), box_.edge);
+}
+
 void Simulation::predict_all() {
   // Bulk re-prediction with every particle at now_: each listed pair is predicted once and
   // updates both partners (half the work of N separate predict() calls).
   const uint32_t n = static_cast<uint32_t>(size());
   double latest = 0.0;  // no contact at or after the latest event time can become an event
   // The pre-filter's records (contact_kernel.hpp) for the deadline horizon_ - now_ >= latest (a
-  // list exit t with fl(now_ + t) < horizon_ has t < horizon_ - now_). Only with a translational
-  // bath: without one this runs once, and a scratch array of records stayed resident (+16 B a
-  // particle at N = 1e6, c_scaling_1e6), so every later pair is kept instead.
+  // list exit t with fl(now_ + t) < horizon_ has t < horizon_ - now_), and its second-level list,
+  // valid while every particle is within its budget. Only with a translational bath: without one
+  // this runs once, and a scratch array of records stayed resident (+16 B a particle at N = 1e6,
+  // c_scaling_1e6), so every later pair is kept instead.
   const bool filtered = std::isfinite(options_.translational_redraw_interval);
+  const double deadline = horizon_ - now_;
   if (filtered) near_.resize(n);
+  bool gap_valid = filtered && gap_.built;
   for (uint32_t i = 0; i < n; ++i) {
     advance(i, now_);
-    if (filtered) near_[i] = near_record(kin_[i], horizon_ - now_, box_.edge);
+    if (filtered) {
+      const double swept = swept_length(kin_[i], deadline);
+      near_[i] = near_record(kin_[i], swept, deadline, box_.edge);
+      gap_valid = gap_valid && within_gap_budget(i, swept);
+    }
     event_time_[i] = list_exit_time(i);  // relative to now_ until the end
     event_partner_[i] = n;
     if (!(now_ + event_time_[i] < horizon_)) event_time_[i] = horizon_ - now_, event_partner_[i] = no_event;
     latest = std::max(latest, event_time_[i]);
   }
   counters_.predictions += n;
-  // The pairs (i, j > i) of the lists that the pre-filter keeps (contact_kernel.hpp: it drops only
-  // pairs that cannot touch before `latest`), buffered in list order, then their contacts before
-  // `latest` (about the horizon) in that order: the contacts of all pairs, bit for bit.
-  // pair_checks counts the pairs (i, j > i) considered, filtered or not.
+  counters_.pair_checks += neighbours_.pairs();
+  // The pairs (i, j > i) of the lists, or those of the second-level list that the pre-filter keeps
+  // (it drops only pairs that cannot touch before `latest`), buffered, then their contacts before
+  // `latest` (about the horizon): the contacts of all pairs, bit for bit. Ties go to the pair
+  // first in list order (i ascending, then i's list), as if all were taken in that order.
+  const auto take = [&](uint32_t i, uint32_t j, double t) {
+    const uint32_t p = event_partner_[i];
+    if (t < event_time_[i] || (t == event_time_[i] && p < n && p != j && list_order(i, j) < list_order(i, p)))
+      event_time_[i] = t, event_partner_[i] = j;
+  };
   const ContactKernels& kernels = contact_kernels();
-  const auto edge = static_cast<float>(box_.edge);
   constexpr uint32_t buffer = 8 * contact_batch;
   uint32_t first[buffer + 8], second[buffer + 8], m = 0;
   double tau[buffer + 3];
   const auto flush = [&] {
     kernels.pair_times_at_now(kin_.data(), first, second, m, box_.edge, tau);
-    for (uint32_t k = 0; k < m; ++k) {
-      if (!(tau[k] < latest)) continue;
-      const uint32_t i = first[k], j = second[k];
-      if (tau[k] < event_time_[i]) event_time_[i] = tau[k], event_partner_[i] = j;
-      if (tau[k] < event_time_[j]) event_time_[j] = tau[k], event_partner_[j] = i;
-    }
+    for (uint32_t k = 0; k < m; ++k)
+      if (tau[k] < latest) take(first[k], second[k], tau[k]), take(second[k], first[k], tau[k]);
     m = 0;
   };
-  for (uint32_t i = 0; i < n; ++i) {
-    const uint32_t* const ids = neighbours_.begin(i);
-    const uint32_t count = neighbours_.count(i);
-    for (uint32_t k = 0; k < count; k += contact_batch) {
-      if (m + contact_batch > buffer) flush();
-      const uint32_t batch = std::min(count - k, contact_batch);
-      if (filtered) {
-        const NearCandidates c = kernels.near_candidates(near_.data(), ids + k, batch, i, edge, first + m, second + m);
-        counters_.pair_checks += c.considered;
-        m += c.kept;
-        continue;
-      }
-      for (uint32_t l = 0; l < batch; ++l)
-        if (ids[k + l] > i) first[m] = i, second[m] = ids[k + l], ++m, ++counters_.pair_checks;
+  if (filtered) {
+    if (gap_valid)
+      relist_gap_pairs();
+    else
+      build_gap_list(deadline);
+    const auto edge = static_cast<float>(box_.edge);
+    for (std::size_t k = 0; k < gap_.first.size(); k += buffer) {
+      const auto count = static_cast<uint32_t>(std::min<std::size_t>(gap_.first.size() - k, buffer));
+      m = kernels.near_pairs(near_.data(), gap_.first.data() + k, gap_.second.data() + k, count, edge, first, second);
+      flush();
     }
+  } else {
+    for (uint32_t i = 0; i < n; ++i)
+      for (const uint32_t* j = neighbours_.begin(i); j != neighbours_.end(i); ++j)
+        if (*j > i && (first[m] = i, second[m] = *j, ++m == buffer)) flush();
+    flush();
   }
-  flush();
   for (uint32_t i = 0; i < n; ++i) {
     const uint32_t partner = event_partner_[i];
     event_time_[i] = partner == no_event ? infinity : now_ + event_time_[i];
     if (partner < n) partner_count_[i] = collision_count_[partner];
   }
   calendar_.rebuild();
+}
+
+std::pair<uint32_t, uint32_t> Simulation::list_order(uint32_t i, uint32_t j) const {
+  const uint32_t lo = std::min(i, j), hi = std::max(i, j);
+  return {lo, static_cast<uint32_t>(std::find(neighbours_.begin(lo), neighbours_.end(lo), hi) - neighbours_.begin(lo))};
+}
+
+void Simulation::build_gap_list(double deadline) {
+  // Wide records with the slack h (contact_kernel.hpp): the list stays valid while a particle
+  // moves by less than about h; h = skin / 8 balances the list's length (~45 % of the listed
+  // pairs in the thesis system) against rebuilds (every ~6 redraws there).
+  const uint32_t n = static_cast<uint32_t>(size());
+  const double slack = 0.125 * skin_;
+  gap_.wide.resize(n), gap_.reference.resize(n), gap_.budget.resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const double swept = swept_length(kin_[i], deadline) + slack;
+    gap_.wide[i] = near_record(kin_[i], swept, deadline, box_.edge);
+    gap_.budget[i] = gap_.wide[i].reach < std::numeric_limits<float>::infinity() ? swept : infinity;
+    gap_.reference[i] = kin_[i].position;
+  }
+  gap_.first.resize(neighbours_.pairs() + contact_batch + 8), gap_.second.resize(gap_.first.size());
+  std::size_t m = 0;
+  const auto edge = static_cast<float>(box_.edge);
+  for (uint32_t i = 0; i < n; ++i)
+    for (uint32_t k = 0; k < neighbours_.count(i); k += contact_batch)
+      m += contact_kernels()
+               .near_candidates(gap_.wide.data(), neighbours_.begin(i) + k, std::min(neighbours_.count(i) - k, contact_batch),
+                                i, edge, gap_.first.data() + m, gap_.second.data() + m)
+               .kept;
+  gap_.first.resize(m), gap_.second.resize(m);
+  for (uint32_t i : gap_.relisted_ids) gap_.relisted[i] = 0;
+  gap_.relisted.resize(n);
+  gap_.relisted_ids.clear();
+  gap_.built = true;
+}
+
+void Simulation::relist_gap_pairs() {
+  // The pairs of a relisted particle: those of its list now that the wide records of the build keep.
+  if (gap_.relisted_ids.empty()) return;
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < gap_.first.size(); ++k)
+    if (!gap_.relisted[gap_.first[k]] && !gap_.relisted[gap_.second[k]])
+      gap_.first[m] = gap_.first[k], gap_.second[m] = gap_.second[k], ++m;
+  std::vector<uint32_t> first, second;
+  for (uint32_t i : gap_.relisted_ids)
+    for (const uint32_t* j = neighbours_.begin(i); j != neighbours_.end(i); ++j)
+      if (!gap_.relisted[*j] || *j > i) first.push_back(i), second.push_back(*j);
+  gap_.first.resize(m + first.size() + 8), gap_.second.resize(gap_.first.size());
+  m += contact_kernels().near_pairs(gap_.wide.data(), first.data(), second.data(), static_cast<uint32_t>(first.size()),
+                                    static_cast<float>(box_.edge), gap_.first.data() + m, gap_.second.data() + m);
+  gap_.first.resize(m), gap_.second.resize(m);
+  for (uint32_t i : gap_.relisted_ids) gap_.relisted[i] = 0;
+  gap_.relisted_ids.clear();
 }
 
 // ---------------------------------------------------------------- events
@@ -645,7 +716,7 @@ std::size_t Simulation::memory_bytes() const {
          bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) +
          neighbours_.memory_bytes() + bytes(event_time_) + bytes(event_partner_) +
          bytes(partner_count_) + bytes(collision_count_) + bytes(last_collision_) +
-         bytes(spin_epoch_) + bytes(near_) + calendar_.memory_bytes() + sizeof(*this);
+         bytes(spin_epoch_) + bytes(near_) + gap_.memory_bytes() + calendar_.memory_bytes() + sizeof(*this);
 }
 
 }  // namespace edbd

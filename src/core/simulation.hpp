@@ -24,6 +24,7 @@
 // (random_batch.hpp), so any restart reproduces the same draws.
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/box.hpp"
@@ -31,6 +32,7 @@
 #include "core/collision_rules.hpp"
 #include "core/contact_kernel.hpp"
 #include "core/event_calendar.hpp"
+#include "core/gap_list.hpp"
 #include "core/image_counters.hpp"
 #include "core/neighbour_lists.hpp"
 #include "core/particle_property.hpp"
@@ -55,7 +57,7 @@ struct SimulationCounters {
   uint64_t elastic_tc_collisions = 0;
   uint64_t translational_redraws = 0;
   uint64_t predictions = 0;         // full re-predictions of one particle
-  uint64_t pair_checks = 0;         // pairs considered by them (predict_all: before its pre-filter)
+  uint64_t pair_checks = 0;         // pairs considered by them (predict_all: all listed pairs)
   double virial = 0.0;              // sum over collisions of r_ij . dp_ij (physics.md sec. 6)
   double energy_change = 0.0;       // kinetic energy change summed over collisions
 };
@@ -155,6 +157,11 @@ class Simulation {
   void translational_redraw();
   void rotational_redraw();
   void predict_all();
+  void build_gap_list(double deadline);               // from all listed pairs, at now_
+  void relist_gap_pairs();                            // the pairs of relisted particles anew
+  bool within_gap_budget(uint32_t i, double swept) const;
+  // (first particle, position in its list) of the pair (i, j) in predict_all's order
+  std::pair<uint32_t, uint32_t> list_order(uint32_t i, uint32_t j) const;
   void build_all_lists();
   void check_no_overlaps() const;
 
@@ -181,6 +188,7 @@ class Simulation {
   std::vector<uint64_t> spin_epoch_;          // index of the last rotational redraw applied
   std::vector<double> redraw_normals_;        // Brownian redraws, 3 per particle
   std::vector<NearRecord> near_;              // predict_all's pre-filter, only with a translational bath
+  GapList gap_;                               // and its second-level list
   EventCalendar calendar_;
   SimulationCounters counters_;
   double now_ = 0.0;

@@ -4,6 +4,7 @@
 // (first minimum in list order, strictly before the deadline).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -179,7 +180,7 @@ TEST_CASE("contact kernel: the pre-filter drops only pairs without a contact bef
     };
     for (double deadline : {1e-40, 1e-12, 1e-3, t_edge, 0.05, 1.0, 1e6, infinity}) {
       std::vector<NearRecord> near;
-      for (const Kinematics& k : kin) near.push_back(near_record(k, deadline, s.box.edge));
+      for (const Kinematics& k : kin) near.push_back(near_record(k, swept_length(k, deadline), deadline, s.box.edge));
       std::vector<uint32_t> reference;
       for (const ContactKernels& v : available_contact_kernels()) {
         ++calls;
@@ -190,6 +191,13 @@ TEST_CASE("contact kernel: the pre-filter drops only pairs without a contact bef
         const std::vector<uint32_t> kept_ids(kept, kept + c.kept);
         if (reference.empty()) reference = kept_ids;
         bool same = c.considered == later.size() && kept_ids == reference;
+        // near_pairs on the pairs (self, later) keeps the same
+        const std::vector<uint32_t> selves(later.size(), self);
+        uint32_t pair_first[contact_batch + 8], pair_second[contact_batch + 8];
+        const uint32_t pairs_kept = v.near_pairs(near.data(), selves.data(), later.data(), static_cast<uint32_t>(later.size()),
+                                                 static_cast<float>(s.box.edge), pair_first, pair_second);
+        same = same && std::vector<uint32_t>(pair_second, pair_second + pairs_kept) == kept_ids &&
+               std::vector<uint32_t>(pair_first, pair_first + pairs_kept) == std::vector<uint32_t>(pairs_kept, self);
         // kept: a subsequence of the later candidates; the dropped ones cannot touch in time
         for (uint32_t k = 0, m = 0; k < later.size(); ++k) {
           if (m < c.kept && kept[m] == later[k]) {
@@ -219,4 +227,75 @@ TEST_CASE("contact kernel: the pre-filter drops only pairs without a contact bef
   CHECK(dropped > 5000);       // the filter drops pairs,
   CHECK(hits > 2000);          // keeps contacts,
   CHECK(boundary_hits > 100);  // also those just before the deadline
+}
+
+TEST_CASE("contact kernel: a pair off the gap list cannot touch before the deadline while both ends are within budget",
+          "[contact kernel]") {
+  // Pairs just beyond the wide records' reach at the build, then each end displaced towards the
+  // other by the most within_gap_budget allows, moving head on (some obliquely) at a speed up to
+  // the budget: no contact before the deadline, and some within 1 % of it (a bound 3 % too loose
+  // fails). Small swept lengths against the radii, so the s^2 / (2 a) terms leave little slack.
+  const Box box(10.0);
+  RandomStream rng(7, make_stream_id(RandomPurpose::general, 23), 0);
+  int pairs = 0, early = 0;
+  double closest = infinity;
+  const auto unit = [&] {
+    const Vec3 u(rng.normal(), rng.normal(), rng.normal());
+    return Vec3(u.normalized());
+  };
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double a[2] = {1.0 + rng.uniform(), 1.0 + rng.uniform()};
+    const double t_build = 0.002 + 0.05 * rng.uniform(), deadline = 0.002 + 0.05 * rng.uniform();
+    const Vec3 u = unit();
+    const bool oblique = trial % 4 == 0;
+    Kinematics built[2], now[2];
+    double budget[2];
+    NearRecord wide[2];
+    for (int e = 0; e < 2; ++e) {
+      built[e] = {Vec3::Zero(), 0.0, unit() * (0.004 * a[e] * rng.uniform() / t_build), a[e]};
+      budget[e] = swept_length(built[e], t_build) + 0.004 * a[e] * rng.uniform();
+    }
+    built[0].position = Vec3(box.edge * rng.uniform(), box.edge * rng.uniform(), box.edge * rng.uniform());
+    for (int k = 0; k < 3; ++k) {  // the reach depends a little on the position
+      for (int e = 0; e < 2; ++e) wide[e] = near_record(built[e], budget[e], t_build, box.edge);
+      built[1].position = box.wrap(built[0].position + u * ((wide[0].reach + wide[1].reach) * (1.0 + 0x1p-20)));
+    }
+    for (int e = 0; e < 2; ++e) wide[e] = near_record(built[e], budget[e], t_build, box.edge);
+    const uint32_t zero = 0, one = 1;
+    uint32_t kept_first[8], kept_second[8];
+    if (contact_kernels().near_pairs(wide, &zero, &one, 1, static_cast<float>(box.edge), kept_first, kept_second) != 0)
+      continue;  // on the list
+    bool within = true;
+    for (int e = 0; e < 2; ++e) {
+      const Vec3 towards = e == 0 ? u : Vec3(-u);
+      const double speed = budget[e] * (0.3 + 0.7 * rng.uniform()) / deadline;
+      now[e] = {Vec3::Zero(), 0.0, (oblique ? Vec3((towards + 0.1 * unit()).normalized()) : towards) * speed, a[e]};
+      const double swept = swept_length(now[e], deadline);
+      const Vec3 move = oblique ? Vec3((towards + 0.1 * unit()).normalized()) : towards;
+      const auto position = [&](double d) { return box.wrap(built[e].position + d * move); };
+      const auto allowed = [&](double d) {
+        const Vec3 r = position(d), c = built[e].position;
+        const double extent = std::max({std::fabs(r.x()), std::fabs(r.y()), std::fabs(r.z()), std::fabs(c.x()),
+                                        std::fabs(c.y()), std::fabs(c.z())});
+        now[e].position = r;
+        return within_gap_budget(budget[e], swept, box.nearby_image(r - c).squaredNorm(), extent,
+                                 near_record(now[e], swept, deadline, box.edge).reach < infinity, box.edge);
+      };
+      double lo = 0.0, hi = budget[e];  // the largest displacement allowed
+      for (int k = 0; k < 60; ++k) (allowed(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+      within = within && allowed(lo);
+    }
+    if (!within) continue;
+    ++pairs;
+    for (const ContactKernels& v : available_contact_kernels()) {
+      double tau[4];
+      v.pair_times_at_now(now, &zero, &one, 1, box.edge, tau);
+      early += tau[0] < deadline;
+      closest = std::min(closest, tau[0] / deadline);
+    }
+  }
+  INFO(pairs << " pairs within budget, closest contact at " << closest << " deadlines");
+  CHECK(pairs > 15000);
+  CHECK(early == 0);
+  CHECK(closest < 1.01);
 }
