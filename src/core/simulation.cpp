@@ -457,7 +457,8 @@ void Simulation::build_gap_list(double deadline) {
 }
 
 void Simulation::relist_gap_pairs() {
-  // The pairs of a relisted particle: those of its list now that the wide records of the build keep.
+  // The pairs of a relisted particle: those of its list now that the wide records of the build keep
+  // (as (i, j > i), the orientation of all pairs' predictions).
   if (gap_.relisted_ids.empty()) return;
   std::size_t m = 0;
   for (std::size_t k = 0; k < gap_.first.size(); ++k)
@@ -466,7 +467,7 @@ void Simulation::relist_gap_pairs() {
   std::vector<uint32_t> first, second;
   for (uint32_t i : gap_.relisted_ids)
     for (const uint32_t* j = neighbours_.begin(i); j != neighbours_.end(i); ++j)
-      if (!gap_.relisted[*j] || *j > i) first.push_back(i), second.push_back(*j);
+      if (!gap_.relisted[*j] || *j > i) first.push_back(std::min(i, *j)), second.push_back(std::max(i, *j));
   gap_.first.resize(m + first.size() + 8), gap_.second.resize(gap_.first.size());
   m += contact_kernels().near_pairs(gap_.wide.data(), first.data(), second.data(), static_cast<uint32_t>(first.size()),
                                     static_cast<float>(box_.edge), gap_.first.data() + m, gap_.second.data() + m);
