@@ -17,6 +17,7 @@ struct GapList {
   std::vector<double> budget;           // swept length of the wide record, or infinity
   std::vector<uint8_t> relisted;        // 1 for a particle whose list was rebuilt since the build
   std::vector<uint32_t> relisted_ids;   // those particles
+  std::vector<uint32_t> candidate_first, candidate_second;  // scratch: their pairs, to be filtered
   bool built = false;
 
   void mark_relisted(uint32_t i) {
@@ -27,7 +28,7 @@ struct GapList {
   std::size_t memory_bytes() const {
     const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return bytes(first) + bytes(second) + bytes(wide) + bytes(reference) + bytes(budget) + bytes(relisted) +
-           bytes(relisted_ids);
+           bytes(relisted_ids) + bytes(candidate_first) + bytes(candidate_second);
   }
 };
 

@@ -464,7 +464,9 @@ void Simulation::relist_gap_pairs() {
   for (std::size_t k = 0; k < gap_.first.size(); ++k)
     if (!gap_.relisted[gap_.first[k]] && !gap_.relisted[gap_.second[k]])
       gap_.first[m] = gap_.first[k], gap_.second[m] = gap_.second[k], ++m;
-  std::vector<uint32_t> first, second;
+  std::vector<uint32_t>& first = gap_.candidate_first;  // scratch: no allocation once grown
+  std::vector<uint32_t>& second = gap_.candidate_second;
+  first.clear(), second.clear();
   for (uint32_t i : gap_.relisted_ids)
     for (const uint32_t* j = neighbours_.begin(i); j != neighbours_.end(i); ++j)
       if (!gap_.relisted[*j] || *j > i) first.push_back(std::min(i, *j)), second.push_back(std::max(i, *j));
