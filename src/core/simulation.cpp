@@ -280,20 +280,25 @@ Vec3 Simulation::separation(uint32_t i, uint32_t j) const {
 }
 
 template <class Accept, class F>
-void Simulation::for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) const {
+void Simulation::for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) {
   // The list criterion |c_i - (c_j + shift)| < a_i + a_j + skin over the particles of the 27
-  // cells around c_i's cell, in the cell list's order.
+  // cells around c_i's cell, in the cell list's order; the accepted ids are collected without a
+  // branch on the outcome (it is random: a branch would mispredict), then handed to f in order.
   const Vec3 ci = list_centre_[i];
   const double ai = kin_[i].radius;
+  uint32_t m = 0;
   cells_.for_each_neighbour_cell(cells_.cell_of(i), [&](int32_t first, const Vec3& shift) {
     for (int32_t j = first; j != CellList::empty; j = cells_.next(j)) {
       const Vec3& cj = list_centre_[j];
       const double dx = ci.x() - (cj.x() + shift.x()), dy = ci.y() - (cj.y() + shift.y()),
                    dz = ci.z() - (cj.z() + shift.z());
       const double reach = (ai + kin_[j].radius) + skin_;
-      if ((dx * dx + dy * dy) + dz * dz < reach * reach && accept(static_cast<uint32_t>(j))) f(static_cast<uint32_t>(j));
+      if (m == within_reach_.size()) within_reach_.resize(2 * std::size_t{m} + 64);
+      within_reach_[m] = static_cast<uint32_t>(j);
+      m += static_cast<uint32_t>(((dx * dx + dy * dy) + dz * dz < reach * reach) & accept(static_cast<uint32_t>(j)));
     }
   });
+  for (uint32_t k = 0; k < m; ++k) f(within_reach_[k]);
 }
 
 void Simulation::build_all_lists() {
@@ -716,7 +721,7 @@ std::size_t Simulation::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(redraw_normals_) + bytes(kin_) + image_.memory_bytes() + mass_.memory_bytes() + inertia_.memory_bytes() +
          bytes(bath_inertia_) + bytes(spin_) +
-         bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) +
+         bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) + bytes(within_reach_) +
          neighbours_.memory_bytes() + bytes(event_time_) + bytes(event_partner_) +
          bytes(partner_count_) + bytes(collision_count_) + bytes(last_collision_) +
          bytes(spin_epoch_) + bytes(near_) + gap_.memory_bytes() + calendar_.memory_bytes() + sizeof(*this);

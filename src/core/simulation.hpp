@@ -151,7 +151,7 @@ class Simulation {
   void rebuild_list(uint32_t i);                      // centre of i to its position, new list
   // Calls f(j) for every accepted j whose list centre is within reach of i's (list criterion).
   template <class Accept, class F>
-  void for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) const;
+  void for_each_centre_within_reach(uint32_t i, Accept accept, F&& f);
   void initialise_redraws();
   bool execute_redraw_until(double t_limit);          // the next global redraw, if <= t_limit
   void translational_redraw();
@@ -179,6 +179,7 @@ class Simulation {
   double skin_;                               // in length units
   CellList cells_;                            // cells of the list centres
   std::vector<Vec3> list_centre_;
+  std::vector<uint32_t> within_reach_;        // scratch of for_each_centre_within_reach
   NeighbourLists neighbours_;
   std::vector<double> event_time_;
   std::vector<uint32_t> event_partner_;       // partner id, N for a list exit, or no_event
