@@ -47,7 +47,9 @@ struct SimulationOptions {
   double rotational_redraw_interval = infinity;      // dt_r; infinity = no rotational bath
   double tc_time = 0.0;  // TC model: a collision within tc_time of a particle's last one is elastic
   uint64_t seed = 0;     // seeds the Brownian redraws
-  double neighbour_skin = 0.4;  // minimum near-neighbour list skin, in largest contact distances
+  // Minimum near-neighbour list skin, in largest contact distances: 0.55 is the fastest for the
+  // Newtonian liquid at phi = 0.494 (N = 1372; 0.4 rebuilt twice as often, 0.6 and 0.7 no faster).
+  double neighbour_skin = 0.55;
 };
 
 struct SimulationCounters {
