@@ -47,7 +47,9 @@ struct SimulationOptions {
   double rotational_redraw_interval = infinity;      // dt_r; infinity = no rotational bath
   double tc_time = 0.0;  // TC model: a collision within tc_time of a particle's last one is elastic
   uint64_t seed = 0;     // seeds the Brownian redraws
-  double neighbour_skin = 0.4;  // minimum near-neighbour list skin, in largest contact distances
+  // Minimum near-neighbour list skin, in largest contact distances: 0.55 is the fastest for the
+  // Newtonian liquid at phi = 0.494 (N = 1372; 0.4 rebuilt twice as often, 0.6 and 0.7 no faster).
+  double neighbour_skin = 0.55;
 };
 
 struct SimulationCounters {
@@ -151,7 +153,7 @@ class Simulation {
   void rebuild_list(uint32_t i);                      // centre of i to its position, new list
   // Calls f(j) for every accepted j whose list centre is within reach of i's (list criterion).
   template <class Accept, class F>
-  void for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) const;
+  void for_each_centre_within_reach(uint32_t i, Accept accept, F&& f);
   void initialise_redraws();
   bool execute_redraw_until(double t_limit);          // the next global redraw, if <= t_limit
   void translational_redraw();
@@ -179,6 +181,7 @@ class Simulation {
   double skin_;                               // in length units
   CellList cells_;                            // cells of the list centres
   std::vector<Vec3> list_centre_;
+  std::vector<uint32_t> within_reach_;        // scratch of for_each_centre_within_reach
   NeighbourLists neighbours_;
   std::vector<double> event_time_;
   std::vector<uint32_t> event_partner_;       // partner id, N for a list exit, or no_event
