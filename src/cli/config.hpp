@@ -97,7 +97,7 @@ struct DynamicsConfig : CollisionRuleParameters {
   double dt_r = 0.003;
   std::string rule = "smooth";  // a name of collision_rule_table()
   double tc_time = 0.0;
-  double neighbour_skin = 0.4;
+  double neighbour_skin = SimulationOptions{}.neighbour_skin;  // the engine's default
   // dynamics.method = brownian-dynamics (docs/physics.md section 8); the bd_* keys serve only it.
   DynamicsMethod method = DynamicsMethod::event_driven;
   BdPotential bd_potential = BdPotential::pseudo_hard_sphere;
