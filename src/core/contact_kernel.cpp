@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "core/box.hpp"
 #include "core/prediction.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -109,6 +110,36 @@ void pair_times_at_now_sse2(const Kinematics* kin, const uint32_t* first, const 
     const Kinematics& p = kin[first[k]];
     contact_times_body<true>(kin, second + k, 1, {p.position, p.velocity, p.radius, p.local_time, box_edge}, tau + k);
   }
+}
+
+// redraw_records of particle i, scalar; o.within_budget is updated only while true.
+inline void redraw_record(const RedrawParticles& p, uint32_t i, NearRecord* near, double* exit_time, uint32_t* partner,
+                          RedrawOutcome& o) {
+  const Kinematics& k = p.kin[i];
+  const double deadline = p.horizon - p.now;
+  if (near) {
+    const double swept = swept_length(k, deadline);
+    near[i] = near_record(k, swept, deadline, p.box_edge);
+    if (o.within_budget) {
+      const Vec3 &r = k.position, &c = p.reference[i];
+      const double extent = std::max({std::fabs(r.x()), std::fabs(r.y()), std::fabs(r.z()), std::fabs(c.x()),
+                                      std::fabs(c.y()), std::fabs(c.z())});
+      o.within_budget = within_gap_budget(p.budget[i], swept, Box(p.box_edge).nearby_image(r - c).squaredNorm(), extent,
+                                          near[i].reach < std::numeric_limits<float>::infinity(), p.box_edge);
+    }
+  }
+  double t = list_exit_time(k.position - p.centre[i], k.velocity, p.exit_radius, deadline);
+  partner[i] = p.exit_id;
+  if (!(p.now + t < p.horizon)) t = deadline, partner[i] = p.none;
+  exit_time[i] = t;
+  o.latest = std::max(o.latest, t);
+}
+
+RedrawOutcome redraw_records_sse2(const RedrawParticles& p, uint32_t count, NearRecord* near, double* exit_time,
+                                  uint32_t* partner) {
+  RedrawOutcome o{0.0, near && p.reference};
+  for (uint32_t i = 0; i < count; ++i) redraw_record(p, i, near, exit_time, partner, o);
+  return o;
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -339,13 +370,115 @@ __attribute__((target("avx2"))) uint32_t near_pairs_avx2(const NearRecord* near,
   }
   return kept;
 }
+
+// Columns of the 3-vectors v[0..3] (x0..x3, y0..y3, z0..z3): three unaligned loads, blends and
+// lane permutations.
+EDBD_AVX2 void vec3_lanes(const Vec3* v, __m256d& x, __m256d& y, __m256d& z) {
+  const double* d = v->data();
+  const __m256d m0 = _mm256_loadu_pd(d), m1 = _mm256_loadu_pd(d + 4), m2 = _mm256_loadu_pd(d + 8);
+  x = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(m0, m2, 0b0010), m1, 0b0100), _MM_SHUFFLE(1, 2, 3, 0));
+  y = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(m0, m1, 0b1001), m2, 0b0100), _MM_SHUFFLE(2, 3, 0, 1));
+  z = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(m0, m1, 0b0010), m2, 0b1001), _MM_SHUFFLE(3, 0, 1, 2));
+}
+EDBD_AVX2 __m256d abs_avx2(__m256d x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x); }
+
+// redraw_record in 4 lanes, particles i .. i+3: the operations of near_record, within_gap_budget
+// and list_exit_time, in their order.
+__attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawParticles& p, uint32_t count,
+                                                                  NearRecord* near, double* exit_time,
+                                                                  uint32_t* partner) {
+  const double deadline_1 = p.horizon - p.now;
+  const __m256d deadline = _mm256_set1_pd(deadline_1), now = _mm256_set1_pd(p.now), horizon = _mm256_set1_pd(p.horizon);
+  const __m256d edge = _mm256_set1_pd(p.box_edge), half = _mm256_set1_pd(0.5 * p.box_edge);
+  const __m256d minus_half = _mm256_set1_pd(-(0.5 * p.box_edge)), zero = _mm256_setzero_pd();
+  const __m256d inf = _mm256_set1_pd(infinity), radius2 = _mm256_set1_pd(p.exit_radius * p.exit_radius);
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  // near_record's bounds that do not depend on the particle
+  const bool bounds = deadline_1 >= 0x1p-100 && deadline_1 <= 0x1p100 && p.box_edge <= 0x1p40;
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(bounds ? -1 : 0));
+  RedrawOutcome o{0.0, near && p.reference};
+  __m256d latest = zero;
+  bool within = o.within_budget;
+  uint32_t i = 0;
+  for (; i + 4 <= count; i += 4) {
+    const Kinematics* const q[4] = {p.kin + i, p.kin + i + 1, p.kin + i + 2, p.kin + i + 3};
+    const RecordLanes r = record_lanes(q);
+    const __m256d speed2 = dot_avx2(r.vx, r.vy, r.vz, r.vx, r.vy, r.vz);
+    if (near) {
+      const __m256d s = _mm256_mul_pd(_mm256_mul_pd(_mm256_sqrt_pd(speed2), _mm256_set1_pd(1.0 + 0x1p-40)), deadline);
+      const __m256d extent_r = _mm256_max_pd(_mm256_max_pd(abs_avx2(r.x), abs_avx2(r.y)), abs_avx2(r.z));
+      const __m256d e = _mm256_add_pd(
+          _mm256_mul_pd(_mm256_add_pd(_mm256_add_pd(r.a, s), _mm256_div_pd(_mm256_mul_pd(s, s), _mm256_add_pd(r.a, r.a))),
+                        _mm256_set1_pd(1.0 + 0x1p-18)),
+          _mm256_mul_pd(_mm256_set1_pd(0x1p-20), _mm256_add_pd(extent_r, half)));
+      __m256d bounded = _mm256_and_pd(all, _mm256_cmp_pd(r.a, _mm256_set1_pd(0x1p-40), _CMP_GE_OQ));
+      bounded = _mm256_and_pd(bounded, _mm256_cmp_pd(extent_r, _mm256_set1_pd(0x1p40), _CMP_LE_OQ));
+      bounded = _mm256_and_pd(bounded, _mm256_cmp_pd(e, _mm256_set1_pd(0x1p40), _CMP_LE_OQ));
+      __m128 cx = _mm256_cvtpd_ps(r.x), cy = _mm256_cvtpd_ps(r.y), cz = _mm256_cvtpd_ps(r.z);
+      __m128 reach = _mm_blendv_ps(_mm_set1_ps(std::numeric_limits<float>::infinity()), _mm256_cvtpd_ps(e),
+                                   _mm256_cvtpd_ps(bounded));  // a set lane converts to a NaN: sign bit set
+      _MM_TRANSPOSE4_PS(cx, cy, cz, reach);
+      _mm_store_ps(&near[i].x, cx), _mm_store_ps(&near[i + 1].x, cy), _mm_store_ps(&near[i + 2].x, cz);
+      _mm_store_ps(&near[i + 3].x, reach);
+      if (within) {
+        __m256d cx2, cy2, cz2;
+        vec3_lanes(p.reference + i, cx2, cy2, cz2);
+        const __m256d extent =
+            _mm256_max_pd(extent_r, _mm256_max_pd(_mm256_max_pd(abs_avx2(cx2), abs_avx2(cy2)), abs_avx2(cz2)));
+        const __m256d dx = nearby_image_avx2(_mm256_sub_pd(r.x, cx2), edge, half, minus_half);
+        const __m256d dy = nearby_image_avx2(_mm256_sub_pd(r.y, cy2), edge, half, minus_half);
+        const __m256d dz = nearby_image_avx2(_mm256_sub_pd(r.z, cz2), edge, half, minus_half);
+        const __m256d d2 = dot_avx2(dx, dy, dz, dx, dy, dz), budget = _mm256_loadu_pd(p.budget + i);
+        const __m256d room = _mm256_sub_pd(
+            _mm256_mul_pd(_mm256_sub_pd(budget, _mm256_mul_pd(_mm256_set1_pd(0x1p-40), _mm256_add_pd(extent, edge))),
+                          _mm256_set1_pd(1.0 - 0x1p-40)),
+            s);
+        __m256d ok = _mm256_and_pd(bounded, _mm256_cmp_pd(room, zero, _CMP_GE_OQ));
+        ok = _mm256_and_pd(ok, _mm256_cmp_pd(d2, _mm256_mul_pd(_mm256_mul_pd(room, room), _mm256_set1_pd(1.0 - 0x1p-40)),
+                                             _CMP_LE_OQ));
+        ok = _mm256_or_pd(ok, _mm256_cmp_pd(budget, inf, _CMP_NLT_UQ));  // !(budget < infinity)
+        within = _mm256_movemask_pd(ok) == 0xF;
+      }
+    }
+    // list_exit_time of d = position - centre
+    __m256d cx, cy, cz;
+    vec3_lanes(p.centre + i, cx, cy, cz);
+    const __m256d dx = _mm256_sub_pd(r.x, cx), dy = _mm256_sub_pd(r.y, cy), dz = _mm256_sub_pd(r.z, cz);
+    const __m256d d2 = dot_avx2(dx, dy, dz, dx, dy, dz);
+    const __m256d inside = _mm256_cmp_pd(
+        _mm256_mul_pd(_mm256_set1_pd(2.0), _mm256_add_pd(d2, _mm256_mul_pd(_mm256_mul_pd(speed2, deadline), deadline))),
+        radius2, _CMP_LT_OQ);
+    const __m256d never = _mm256_or_pd(_mm256_cmp_pd(speed2, zero, _CMP_EQ_OQ), inside);
+    const __m256d b = dot_avx2(dx, dy, dz, r.vx, r.vy, r.vz);
+    const __m256d c = _mm256_min_pd(_mm256_sub_pd(d2, radius2), zero);  // std::min(0.0, x): x < 0 ? x : 0
+    const __m256d root = _mm256_sqrt_pd(_mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(speed2, c)));
+    __m256d t = _mm256_blendv_pd(_mm256_div_pd(_mm256_sub_pd(root, b), speed2),
+                                 _mm256_div_pd(_mm256_xor_pd(c, sign), _mm256_add_pd(b, root)),
+                                 _mm256_cmp_pd(b, zero, _CMP_GT_OQ));
+    t = _mm256_blendv_pd(t, inf, never);
+    const __m256d exits = _mm256_cmp_pd(_mm256_add_pd(now, t), horizon, _CMP_LT_OQ);
+    t = _mm256_blendv_pd(deadline, t, exits);
+    _mm256_storeu_pd(exit_time + i, t);
+    const auto mask = static_cast<unsigned>(_mm256_movemask_pd(exits));
+    for (uint32_t l = 0; l < 4; ++l) partner[i + l] = mask >> l & 1 ? p.exit_id : p.none;
+    latest = _mm256_max_pd(latest, t);
+  }
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, latest);
+  o.within_budget = within;
+  for (double x : lanes) o.latest = std::max(o.latest, x);
+  for (; i < count; ++i) redraw_record(p, i, near, exit_time, partner, o);
+  return o;
+}
 #endif
 
 const ContactKernels sse2_kernels{"sse2", contact_times_at_now_sse2, earliest_contact_sse2,
-                                  near_candidates_sse2, near_pairs_sse2, pair_times_at_now_sse2};
+                                  near_candidates_sse2, near_pairs_sse2, pair_times_at_now_sse2,
+                                  redraw_records_sse2};
 #ifdef EDBD_HAVE_AVX2_VARIANT
 const ContactKernels avx2_kernels{"avx2", contact_times_at_now_avx2, earliest_contact_avx2,
-                                  near_candidates_avx2, near_pairs_avx2, pair_times_at_now_avx2};
+                                  near_candidates_avx2, near_pairs_avx2, pair_times_at_now_avx2,
+                                  redraw_records_avx2};
 #endif
 
 }  // namespace

@@ -156,6 +156,29 @@ using NearPairsKernel = uint32_t (*)(const NearRecord* near, const uint32_t* fir
 using PairTimesKernel = void (*)(const Kinematics* kin, const uint32_t* first, const uint32_t* second, uint32_t count,
                                  double box_edge, double* tau);
 
+// Per-particle part of the bulk re-prediction (Simulation::predict_all), every particle at `now`, for
+// the deadline T = horizon - now: near[i] = near_record(kin[i], swept_length(kin[i], T), T, box_edge)
+// (skipped when near is null); exit_time[i] = list_exit_time(position - centre[i], velocity,
+// exit_radius, T), or T with partner[i] = none where fl(now + exit) is not before the horizon, else
+// partner[i] = exit_id. within_budget: near and reference are not null (then budget neither) and
+// every particle passes within_gap_budget with its new record, displacement |nearby_image(X_i -
+// R_i)|^2 and extent max |component| of X_i and R_i; latest = max(0, max_i exit_time[i]). 4
+// particles per AVX2 vector, each lane with the scalar operations in their order.
+struct RedrawParticles {
+  const Kinematics* kin;
+  const Vec3* centre;                 // list centres
+  const Vec3* reference;              // gap list's positions at its build, or null
+  const double* budget;               // and its budgets
+  double now, horizon, exit_radius, box_edge;
+  uint32_t exit_id, none;             // partner of a list exit, of no event before the horizon
+};
+struct RedrawOutcome {
+  double latest;
+  bool within_budget;
+};
+using RedrawRecordsKernel = RedrawOutcome (*)(const RedrawParticles& p, uint32_t count, NearRecord* near,
+                                              double* exit_time, uint32_t* partner);
+
 struct ContactKernels {
   const char* name;
   ContactTimesKernel times_at_now;                // all candidates at probe.now
@@ -163,6 +186,7 @@ struct ContactKernels {
   NearCandidatesKernel near_candidates;
   NearPairsKernel near_pairs;
   PairTimesKernel pair_times_at_now;
+  RedrawRecordsKernel redraw_records;
 };
 // The variant chosen for this CPU.
 const ContactKernels& contact_kernels();

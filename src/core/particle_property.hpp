@@ -17,10 +17,11 @@ class ParticleProperty {
     values_ = shared ? std::vector<double>{values[0]} : std::move(values);
   }
 
-  double operator[](std::size_t i) const { return values_[values_.size() == 1 ? 0 : i]; }
+  double operator[](std::size_t i) const { return values_[shared() ? 0 : i]; }
+  bool shared() const { return values_.size() == 1; }  // one value for all
   // One value per particle again (what a particle state stores).
   std::vector<double> per_particle() const {
-    return values_.size() == 1 ? std::vector<double>(size_, values_[0]) : values_;
+    return shared() ? std::vector<double>(size_, values_[0]) : values_;
   }
   std::size_t memory_bytes() const { return values_.capacity() * sizeof(double); }
 

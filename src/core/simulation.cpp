@@ -342,19 +342,10 @@ void Simulation::predict(uint32_t i) {
   if (partner < n) partner_count_[i] = collision_count_[partner];
 }
 
-inline bool Simulation::within_gap_budget(uint32_t i, double swept) const {
-  const Vec3 &r = kin_[i].position, &c = gap_.reference[i];
-  const double extent = std::max({std::fabs(r.x()), std::fabs(r.y()), std::fabs(r.z()), std::fabs(c.x()),
-                                  std::fabs(c.y()), std::fabs(c.z())});
-  return edbd::within_gap_budget(gap_.budget[i], swept, box_.nearby_image(r - c).squaredNorm(), extent,
-                                 near_[i].reach < std::numeric_limits<float>::infinity(), box_.edge);
-}
-
 void Simulation::predict_all() {
   // Bulk re-prediction with every particle at now_: each listed pair is predicted once and
   // updates both partners (half the work of N separate predict() calls).
   const uint32_t n = static_cast<uint32_t>(size());
-  double latest = 0.0;  // no contact at or after the latest event time can become an event
   // The pre-filter's records (contact_kernel.hpp) for the deadline horizon_ - now_ >= latest (a
   // list exit t with fl(now_ + t) < horizon_ has t < horizon_ - now_), and its second-level list,
   // valid while every particle is within its budget. Only with a translational bath: without one
@@ -363,19 +354,15 @@ void Simulation::predict_all() {
   const bool filtered = std::isfinite(options_.translational_redraw_interval);
   const double deadline = horizon_ - now_;
   if (filtered) near_.resize(n);
-  bool gap_valid = filtered && gap_.built;
-  for (uint32_t i = 0; i < n; ++i) {
-    advance(i, now_);
-    if (filtered) {
-      const double swept = swept_length(kin_[i], deadline);
-      near_[i] = near_record(kin_[i], swept, deadline, box_.edge);
-      gap_valid = gap_valid && within_gap_budget(i, swept);
-    }
-    event_time_[i] = list_exit_time(i);  // relative to now_ until the end
-    event_partner_[i] = n;
-    if (!(now_ + event_time_[i] < horizon_)) event_time_[i] = horizon_ - now_, event_partner_[i] = no_event;
-    latest = std::max(latest, event_time_[i]);
-  }
+  for (uint32_t i = 0; i < n; ++i) advance(i, now_);
+  // Event times relative to now_ until the end; latest: no contact at or after it can become an event.
+  const bool gap_built = filtered && gap_.built;
+  const RedrawOutcome step = contact_kernels().redraw_records(
+      {kin_.data(), list_centre_.data(), gap_built ? gap_.reference.data() : nullptr,
+       gap_built ? gap_.budget.data() : nullptr, now_, horizon_, 0.5 * skin_, box_.edge, n, no_event},
+      n, filtered ? near_.data() : nullptr, event_time_.data(), event_partner_.data());
+  const double latest = step.latest;
+  const bool gap_valid = step.within_budget;
   counters_.predictions += n;
   counters_.pair_checks += neighbours_.pairs();
   // The pairs (i, j > i) of the lists, or those of the second-level list that the pre-filter keeps
@@ -559,8 +546,10 @@ void Simulation::translational_redraw() {
   redraw_normals_.resize(3 * std::size_t{n});
   normal_triples(options_.seed, make_stream_id(RandomPurpose::translational_redraw, index), 0, n,
                  redraw_normals_.data());
+  const bool equal_masses = mass_.shared();
+  const double equal_width = std::sqrt(options_.kT / mass_[0]);  // one square root for equal masses
   for (uint32_t i = 0; i < n; ++i) {
-    const double width = std::sqrt(options_.kT / mass_[i]);
+    const double width = equal_masses ? equal_width : std::sqrt(options_.kT / mass_[i]);
     for (int k = 0; k < 3; ++k) kin_[i].velocity[k] = width * redraw_normals_[3 * i + k];
   }
   ++counters_.translational_redraws;

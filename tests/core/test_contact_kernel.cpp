@@ -299,3 +299,83 @@ TEST_CASE("contact kernel: a pair off the gap list cannot touch before the deadl
   CHECK(early == 0);
   CHECK(closest < 1.01);
 }
+
+TEST_CASE("contact kernel: redraw records of every variant equal the scalar ones bit for bit", "[contact kernel]") {
+  // Particles at one time with list centres within the exit radius (some on it, some at the
+  // centre, some at rest), list exits before and after the horizon, references of a gap list
+  // near the positions (some across the box edge), infinite budgets, and one particle out of its
+  // budget (or none), at every position of the lanes; counts not a multiple of 4.
+  RandomStream rng(11, make_stream_id(RandomPurpose::general, 23), 0);
+  const Box box{17.3};
+  int compared = 0, exits = 0, mismatches = 0, outcomes = 0, within = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const uint32_t n = 1 + static_cast<uint32_t>(23 * rng.uniform());
+    const double now = 2.5 + rng.uniform(), horizon = now + 0.002 + 0.02 * rng.uniform(), exit_radius = 0.3;
+    const double deadline = horizon - now;
+    constexpr uint32_t no_partner = UINT32_MAX;
+    std::vector<Kinematics> kin(n);
+    std::vector<Vec3> centre(n), reference(n);
+    std::vector<double> budget(n);
+    const uint32_t outside = static_cast<uint32_t>((n + 2) * rng.uniform());  // >= n: none
+    for (uint32_t i = 0; i < n; ++i) {
+      Kinematics& k = kin[i];
+      k.radius = 0.5 + rng.uniform();
+      k.local_time = now;
+      k.position = Vec3(box.edge * rng.uniform(), box.edge * rng.uniform(), box.edge * rng.uniform());
+      if (rng.uniform() < 0.2) k.position.x() = 1e-3 * rng.uniform();  // at the edge
+      const double u = rng.uniform();
+      const double speed = u < 0.1 ? 0.0 : u < 0.5 ? 2.0 * rng.uniform() : 20.0 + 100.0 * rng.uniform();
+      k.velocity = speed * Vec3(rng.normal(), rng.normal(), rng.normal()).normalized();
+      const double v = rng.uniform(), from_centre = v < 0.1 ? 0.0 : v < 0.2 ? exit_radius : exit_radius * rng.uniform();
+      centre[i] = k.position - from_centre * Vec3(rng.normal(), rng.normal(), rng.normal()).normalized();
+      const double swept = swept_length(k, deadline), slack = 0.05;
+      budget[i] = rng.uniform() < 0.1 ? infinity : swept + slack;
+      const double moved = i == outside ? 2.0 * slack : 0.5 * slack * rng.uniform();
+      reference[i] = box.wrap(k.position + moved * Vec3(rng.normal(), rng.normal(), rng.normal()).normalized());
+    }
+    std::vector<NearRecord> near_oracle(n);
+    std::vector<double> exit_oracle(n);
+    std::vector<uint32_t> partner_oracle(n);
+    bool within_oracle = true;
+    double latest_oracle = 0.0;
+    for (uint32_t i = 0; i < n; ++i) {
+      const Kinematics& k = kin[i];
+      const double swept = swept_length(k, deadline);
+      near_oracle[i] = near_record(k, swept, deadline, box.edge);
+      const Vec3 &r = k.position, &c = reference[i];
+      const double extent = std::max({std::fabs(r.x()), std::fabs(r.y()), std::fabs(r.z()), std::fabs(c.x()),
+                                      std::fabs(c.y()), std::fabs(c.z())});
+      within_oracle = within_oracle && within_gap_budget(budget[i], swept, box.nearby_image(r - c).squaredNorm(), extent,
+                                                         near_oracle[i].reach < infinity, box.edge);
+      exit_oracle[i] = list_exit_time(k.position - centre[i], k.velocity, exit_radius, deadline);
+      partner_oracle[i] = n;
+      if (!(now + exit_oracle[i] < horizon)) exit_oracle[i] = deadline, partner_oracle[i] = no_partner;
+      exits += partner_oracle[i] == n;
+      latest_oracle = std::max(latest_oracle, exit_oracle[i]);
+    }
+    within += within_oracle;
+    for (const ContactKernels& v : available_contact_kernels()) {
+      for (const bool with_gap : {true, false}) {
+        std::vector<NearRecord> near(n);
+        std::vector<double> exit_time(n);
+        std::vector<uint32_t> partner(n);
+        const RedrawOutcome o = v.redraw_records(
+            {kin.data(), centre.data(), with_gap ? reference.data() : nullptr, with_gap ? budget.data() : nullptr, now,
+             horizon, exit_radius, box.edge, n, no_partner},
+            n, near.data(), exit_time.data(), partner.data());
+        for (uint32_t i = 0; i < n; ++i) {
+          ++compared;
+          mismatches += std::memcmp(&near[i], &near_oracle[i], sizeof near[i]) != 0 ||
+                        !same_bits(exit_time[i], exit_oracle[i]) || partner[i] != partner_oracle[i];
+        }
+        outcomes += !same_bits(o.latest, latest_oracle) || o.within_budget != (with_gap && within_oracle);
+      }
+    }
+  }
+  INFO(compared << " particles, " << exits << " list exits, " << within << " trials within budget");
+  CHECK(mismatches == 0);
+  CHECK(outcomes == 0);
+  CHECK(exits > 500);
+  CHECK(within > 50);
+  CHECK(within < 350);
+}
