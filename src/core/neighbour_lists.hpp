@@ -18,6 +18,12 @@ class NeighbourLists {
   const uint32_t* begin(uint32_t i) const { return ids_.data() + std::size_t{i} * capacity_; }
   const uint32_t* end(uint32_t i) const { return begin(i) + count_[i]; }
   uint32_t count(uint32_t i) const { return count_[i]; }
+  // Starts loading i's list (its count and the lines of its slot) ahead of use; no effect on results.
+  void prefetch(uint32_t i) const {
+    __builtin_prefetch(&count_[i]);
+    __builtin_prefetch(begin(i));
+    __builtin_prefetch(begin(i) + capacity_ - 1);
+  }
   uint32_t capacity() const { return capacity_; }
   // The pairs listed (each is in both lists).
   uint64_t pairs() const {

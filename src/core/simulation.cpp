@@ -72,8 +72,8 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
   list_centre_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     kin_[i].position = box_.wrap(kin_[i].position);
-    list_centre_[i] = kin_[i].position;
-    cells_.insert(i, cells_.cell_at(list_centre_[i]));
+    list_centre_[i] = {kin_[i].position, kin_[i].radius};
+    cells_.insert(i, cells_.cell_at(list_centre_[i].centre));
   }
   check_no_overlaps();
   build_all_lists();
@@ -145,7 +145,8 @@ EngineState Simulation::checkpoint() const {
   e.next_redraw_index = next_redraw_index_;
   e.orientation_reference = orientation_reference_;
   e.skin = skin_;
-  e.list_centre = list_centre_;
+  e.list_centre.reserve(size());
+  for (const ListCentre& c : list_centre_) e.list_centre.push_back(c.centre);
   for (uint32_t i = 0; i < size(); ++i) {
     e.neighbour_count.push_back(neighbours_.count(i));
     e.neighbour_ids.insert(e.neighbour_ids.end(), neighbours_.begin(i), neighbours_.end(i));
@@ -193,12 +194,13 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
   horizon_ = e.horizon;
   next_redraw_index_ = e.next_redraw_index;
   orientation_reference_ = e.orientation_reference;
-  list_centre_ = std::move(e.list_centre);
+  list_centre_.resize(n);
   std::size_t offset = 0;
   for (uint32_t i = 0; i < n; ++i) {
     if (!(kin_[i].local_time <= now_)) bad("a particle's local time lies after the current time");
-    if (!(box_.wrap(list_centre_[i]) == list_centre_[i])) bad("list centre outside the box");
-    cells_.insert(i, cells_.cell_at(list_centre_[i]));
+    list_centre_[i] = {e.list_centre[i], kin_[i].radius};
+    if (!(box_.wrap(list_centre_[i].centre) == list_centre_[i].centre)) bad("list centre outside the box");
+    cells_.insert(i, cells_.cell_at(list_centre_[i].centre));
     if (offset + e.neighbour_count[i] > e.neighbour_ids.size()) bad("neighbour lists truncated");
     for (uint32_t k = 0; k < e.neighbour_count[i]; ++k) {
       const uint32_t j = e.neighbour_ids[offset++];
@@ -283,14 +285,14 @@ template <class Accept, class F>
 void Simulation::for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) const {
   // The list criterion |c_i - (c_j + shift)| < a_i + a_j + skin over the particles of the 27
   // cells around c_i's cell, in the cell list's order.
-  const Vec3 ci = list_centre_[i];
-  const double ai = kin_[i].radius;
+  const Vec3 ci = list_centre_[i].centre;
+  const double ai = list_centre_[i].radius;
   cells_.for_each_neighbour_cell(cells_.cell_of(i), [&](int32_t first, const Vec3& shift) {
     for (int32_t j = first; j != CellList::empty; j = cells_.next(j)) {
-      const Vec3& cj = list_centre_[j];
+      const Vec3& cj = list_centre_[j].centre;
       const double dx = ci.x() - (cj.x() + shift.x()), dy = ci.y() - (cj.y() + shift.y()),
                    dz = ci.z() - (cj.z() + shift.z());
-      const double reach = (ai + kin_[j].radius) + skin_;
+      const double reach = (ai + list_centre_[j].radius) + skin_;
       if ((dx * dx + dy * dy) + dz * dz < reach * reach && accept(static_cast<uint32_t>(j))) f(static_cast<uint32_t>(j));
     }
   });
@@ -310,10 +312,10 @@ void Simulation::rebuild_list(uint32_t i) {
     if (r[k] < 0.0) r[k] += box_.edge, image_.cross(i, k, -1);
     if (r[k] >= box_.edge) r[k] = 0.0, image_.cross(i, k, +1);  // -ulp + L rounded up to L
   }
-  list_centre_[i] = r;
+  list_centre_[i].centre = r;
   neighbours_.unlink_all(i);
   gap_.mark_relisted(i);
-  cells_.move(i, cells_.cell_at(list_centre_[i]));
+  cells_.move(i, cells_.cell_at(r));
   for_each_centre_within_reach(i, [i](uint32_t j) { return j != i; },
                                [&](uint32_t j) { neighbours_.link(i, j); });
   ++counters_.list_rebuilds;
@@ -322,7 +324,11 @@ void Simulation::rebuild_list(uint32_t i) {
 // ---------------------------------------------------------------- prediction
 
 double Simulation::list_exit_time(uint32_t i) const {
-  return edbd::list_exit_time(kin_[i].position - list_centre_[i], kin_[i].velocity, 0.5 * skin_, horizon_ - now_);
+  return edbd::list_exit_time(kin_[i].position - list_centre_[i].centre, kin_[i].velocity, 0.5 * skin_, horizon_ - now_);
+}
+
+void Simulation::prefetch_neighbours(uint32_t i) const {
+  for (const uint32_t* j = neighbours_.begin(i); j != neighbours_.end(i); ++j) __builtin_prefetch(&kin_[*j]);
 }
 
 void Simulation::predict(uint32_t i) {
@@ -481,6 +487,8 @@ void Simulation::relist_gap_pairs() {
 // ---------------------------------------------------------------- events
 
 void Simulation::execute_collision(uint32_t i, uint32_t j) {
+  prefetch_neighbours(i);
+  prefetch_neighbours(j);
   advance(i, now_);
   advance(j, now_);
   const Vec3 dr = separation(i, j);
@@ -525,9 +533,12 @@ bool Simulation::execute_next_event_before(double t_limit) {
   const double t = event_time_[i];
   if (!(t < t_limit)) return false;
   now_ = t;
+  neighbours_.prefetch(i);
   const uint32_t partner = event_partner_[i];
   const uint32_t n = static_cast<uint32_t>(size());
   if (partner < n) {
+    neighbours_.prefetch(partner);
+    __builtin_prefetch(&kin_[partner]);
     if (collision_count_[partner] == partner_count_[i]) {
       execute_collision(i, partner);
       return true;

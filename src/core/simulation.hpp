@@ -144,6 +144,9 @@ class Simulation {
   void advance_rotation(uint32_t i, Quat& q, Vec3& w, uint64_t& epoch, double from,
                         double to) const;
   void predict(uint32_t i);                           // earliest event of i from now_
+  // Starts loading the records predict(i) reads (i's list must be loaded or prefetched), so that
+  // these cache misses overlap other work; no effect on results.
+  void prefetch_neighbours(uint32_t i) const;
   double list_exit_time(uint32_t i) const;            // from now_, i advanced to now_
   Vec3 separation(uint32_t i, uint32_t j) const;      // r_i - r_j at now_, minimum image
   bool execute_next_event_before(double t_limit);     // false when no event before t_limit
@@ -178,7 +181,13 @@ class Simulation {
   SimulationOptions options_;
   double skin_;                               // in length units
   CellList cells_;                            // cells of the list centres
-  std::vector<Vec3> list_centre_;
+  // List centre with its particle's radius: all the list criterion reads of a candidate, in one
+  // half cache line (not the centre here and the radius in the candidate's hot record).
+  struct alignas(32) ListCentre {
+    Vec3 centre;
+    double radius;
+  };
+  std::vector<ListCentre> list_centre_;
   NeighbourLists neighbours_;
   std::vector<double> event_time_;
   std::vector<uint32_t> event_partner_;       // partner id, N for a list exit, or no_event
