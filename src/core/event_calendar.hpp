@@ -57,7 +57,7 @@ class EventCalendar {
     const auto n = static_cast<uint32_t>(times_->size());
     std::size_t filed = 0;
     for (uint32_t k = 0; k < heap_.size(); ++k) {
-      if (next_[heap_[k]] != static_cast<int32_t>(k) || prev_[heap_[k]] != in_heap) return false;
+      if (link_[heap_[k]].next != static_cast<int32_t>(k) || link_[heap_[k]].prev != in_heap) return false;
       if (k > 0 && before(heap_[k], heap_[(k - 1) / 2])) return false;
       if (bucket((*times_)[heap_[k]]) > current_) return false;
       ++filed;
@@ -65,8 +65,8 @@ class EventCalendar {
     for (uint32_t list = 0; list <= mask_ + 1; ++list) {
       const int32_t flag = list > mask_ ? overflow_bit : 0;
       int32_t last = -static_cast<int32_t>(list) - 1;
-      for (int32_t i = head_[list]; i != end_of_list; last = i | flag, i = next_[i]) {
-        if (prev_[i] != last) return false;
+      for (int32_t i = head_[list]; i != end_of_list; last = i | flag, i = link_[i].next) {
+        if (link_[i].prev != last) return false;
         const int64_t k = bucket((*times_)[i]);
         if (list <= mask_ && (k <= current_ || k >= current_ + ring_size() ||
                               (static_cast<uint64_t>(k) & mask_) != list))
@@ -76,18 +76,18 @@ class EventCalendar {
       }
     }
     for (uint32_t i = 0; i < n; ++i)
-      if ((prev_[i] == absent) != !((*times_)[i] < infinite)) return false;
+      if ((link_[i].prev == absent) != !((*times_)[i] < infinite)) return false;
     return filed == size();
   }
 
   std::size_t memory_bytes() const {
-    return (next_.capacity() + prev_.capacity() + head_.capacity()) * sizeof(int32_t) +
+    return link_.capacity() * sizeof(Link) + head_.capacity() * sizeof(int32_t) +
            heap_.capacity() * sizeof(uint32_t);
   }
 
  private:
-  // prev_[i]: previous particle in i's list (>= 0; with overflow_bit set in the overflow list),
-  // -(list + 1) for the head of list `list` (ring slots 0..M-1, overflow M), in_heap (next_[i]
+  // link_[i].prev: previous particle in i's list (>= 0; with overflow_bit set in the overflow list),
+  // -(list + 1) for the head of list `list` (ring slots 0..M-1, overflow M), in_heap (link_[i].next
   // is then i's heap slot) or absent. Keys may change before update(), so a particle's list is
   // never re-derived from its key.
   static constexpr int32_t absent = std::numeric_limits<int32_t>::min();
@@ -114,7 +114,7 @@ class EventCalendar {
 
   void insert(uint32_t i) {
     const double t = (*times_)[i];
-    if (!(t < infinite)) return;  // prev_[i] is absent
+    if (!(t < infinite)) return;  // link_[i].prev is absent
     const int64_t k = bucket(t);
     if (k <= current_) {
       heap_push(i);
@@ -129,31 +129,31 @@ class EventCalendar {
   }
 
   void remove(uint32_t i) {
-    const int32_t p = prev_[i];
+    const int32_t p = link_[i].prev;
     if (p == absent) return;
     if (p == in_heap) {
-      heap_erase(static_cast<uint32_t>(next_[i]));
+      heap_erase(static_cast<uint32_t>(link_[i].next));
     } else {
-      const int32_t n = next_[i];
+      const int32_t n = link_[i].next;
       bool overflow;
       if (p >= 0) {
-        next_[p & ~overflow_bit] = n;
+        link_[p & ~overflow_bit].next = n;
         overflow = (p & overflow_bit) != 0;
       } else {
         head_[-p - 1] = n;
         overflow = static_cast<uint32_t>(-p - 1) == overflow_list();
       }
-      if (n != end_of_list) prev_[n] = p;
+      if (n != end_of_list) link_[n].prev = p;
       if (overflow) --overflow_count_; else --ring_count_;
     }
-    prev_[i] = absent;
+    link_[i].prev = absent;
   }
 
   void link(uint32_t i, uint32_t list) {
     const int32_t h = head_[list];
-    next_[i] = h;
-    prev_[i] = -static_cast<int32_t>(list) - 1;
-    if (h != end_of_list) prev_[h] = static_cast<int32_t>(i) | (list == overflow_list() ? overflow_bit : 0);
+    link_[i].next = h;
+    link_[i].prev = -static_cast<int32_t>(list) - 1;
+    if (h != end_of_list) link_[h].prev = static_cast<int32_t>(i) | (list == overflow_list() ? overflow_bit : 0);
     head_[list] = static_cast<int32_t>(i);
   }
 
@@ -169,7 +169,7 @@ class EventCalendar {
       if (current_ >= overflow_min_) refill_ring_from_overflow();
       const uint32_t slot = static_cast<uint32_t>(static_cast<uint64_t>(current_) & mask_);
       for (int32_t i = head_[slot]; i != end_of_list;) {
-        const int32_t n = next_[i];
+        const int32_t n = link_[i].next;
         heap_push(static_cast<uint32_t>(i));
         --ring_count_;
         i = n;
@@ -183,13 +183,13 @@ class EventCalendar {
   void refill_ring_from_overflow() {
     overflow_min_ = max_bucket;
     for (int32_t i = head_[overflow_list()]; i != end_of_list;) {
-      const int32_t n = next_[i];
+      const int32_t n = link_[i].next;
       const int64_t k = bucket((*times_)[i]);
       if (k < current_ + ring_size()) {
         // unlink from the overflow list (k >= current_: the bound was reached just now)
-        const int32_t p = prev_[i];
-        if (p >= 0) next_[p & ~overflow_bit] = n; else head_[overflow_list()] = n;
-        if (n != end_of_list) prev_[n] = p;
+        const int32_t p = link_[i].prev;
+        if (p >= 0) link_[p & ~overflow_bit].next = n; else head_[overflow_list()] = n;
+        if (n != end_of_list) link_[n].prev = p;
         --overflow_count_;
         link(static_cast<uint32_t>(i), static_cast<uint32_t>(static_cast<uint64_t>(k) & mask_));
         ++ring_count_;
@@ -203,8 +203,7 @@ class EventCalendar {
   // Files every key anew (the bucket width already chosen).
   void refile() {
     const auto n = static_cast<uint32_t>(times_->size());
-    next_.assign(n, 0);
-    prev_.assign(n, absent);
+    link_.assign(n, Link{0, absent});
     heap_.clear();
     heap_.reserve(n);
     uint32_t buckets = 16;
@@ -261,8 +260,8 @@ class EventCalendar {
   }
   void place(uint32_t k, uint32_t i) {
     heap_[k] = i;
-    next_[i] = static_cast<int32_t>(k);
-    prev_[i] = in_heap;
+    link_[i].next = static_cast<int32_t>(k);
+    link_[i].prev = in_heap;
   }
   void sift_up(uint32_t k, uint32_t i) {
     while (k > 0) {
@@ -287,7 +286,10 @@ class EventCalendar {
   }
 
   const std::vector<double>* times_;
-  std::vector<int32_t> next_, prev_;  // per particle, see above
+  struct Link {
+    int32_t next, prev;  // see above; side by side, so that an update reads one cache line per particle
+  };
+  std::vector<Link> link_;            // per particle
   std::vector<int32_t> head_;         // first particle of each ring slot, then of the overflow
   std::vector<uint32_t> heap_;        // the current bucket, a binary heap of particle ids
   uint32_t mask_ = 0;                 // M - 1 (M ring slots, a power of two)

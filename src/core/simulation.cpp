@@ -316,8 +316,10 @@ void Simulation::rebuild_list(uint32_t i) {
   neighbours_.unlink_all(i);
   gap_.mark_relisted(i);
   cells_.move(i, cells_.cell_at(r));
-  for_each_centre_within_reach(i, [i](uint32_t j) { return j != i; },
-                               [&](uint32_t j) { neighbours_.link(i, j); });
+  for_each_centre_within_reach(i, [i](uint32_t j) { return j != i; }, [&](uint32_t j) {
+    __builtin_prefetch(&kin_[j]);  // for predict(i), next
+    neighbours_.link(i, j);
+  });
   ++counters_.list_rebuilds;
 }
 
