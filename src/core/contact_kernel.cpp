@@ -128,7 +128,7 @@ inline void redraw_record(const RedrawParticles& p, uint32_t i, NearRecord* near
                                           near[i].reach < std::numeric_limits<float>::infinity(), p.box_edge);
     }
   }
-  double t = list_exit_time(k.position - p.centre[i], k.velocity, p.exit_radius, deadline);
+  double t = list_exit_time(k.position - p.centre[i].centre, k.velocity, p.exit_radius, deadline);
   partner[i] = p.exit_id;
   if (!(p.now + t < p.horizon)) t = deadline, partner[i] = p.none;
   exit_time[i] = t;
@@ -441,8 +441,10 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
       }
     }
     // list_exit_time of d = position - centre
-    __m256d cx, cy, cz;
-    vec3_lanes(p.centre + i, cx, cy, cz);
+    const __m256d rows[4] = {_mm256_load_pd(&p.centre[i].centre.x()), _mm256_load_pd(&p.centre[i + 1].centre.x()),
+                             _mm256_load_pd(&p.centre[i + 2].centre.x()), _mm256_load_pd(&p.centre[i + 3].centre.x())};
+    __m256d cx, cy, cz, radius;
+    transpose_avx2(rows, cx, cy, cz, radius);
     const __m256d dx = _mm256_sub_pd(r.x, cx), dy = _mm256_sub_pd(r.y, cy), dz = _mm256_sub_pd(r.z, cz);
     const __m256d d2 = dot_avx2(dx, dy, dz, dx, dy, dz);
     const __m256d inside = _mm256_cmp_pd(

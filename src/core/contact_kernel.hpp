@@ -158,15 +158,22 @@ using PairTimesKernel = void (*)(const Kinematics* kin, const uint32_t* first, c
 
 // Per-particle part of the bulk re-prediction (Simulation::predict_all), every particle at `now`, for
 // the deadline T = horizon - now: near[i] = near_record(kin[i], swept_length(kin[i], T), T, box_edge)
-// (skipped when near is null); exit_time[i] = list_exit_time(position - centre[i], velocity,
+// (skipped when near is null); exit_time[i] = list_exit_time(position - centre[i].centre, velocity,
 // exit_radius, T), or T with partner[i] = none where fl(now + exit) is not before the horizon, else
 // partner[i] = exit_id. within_budget: near and reference are not null (then budget neither) and
 // every particle passes within_gap_budget with its new record, displacement |nearby_image(X_i -
 // R_i)|^2 and extent max |component| of X_i and R_i; latest = max(0, max_i exit_time[i]). 4
 // particles per AVX2 vector, each lane with the scalar operations in their order.
+// A near-neighbour list centre with its particle's radius: all the list criterion reads of a
+// candidate, in one half cache line (not the centre apart and the radius in the hot record).
+struct alignas(32) ListCentre {
+  Vec3 centre;
+  double radius;
+};
+
 struct RedrawParticles {
   const Kinematics* kin;
-  const Vec3* centre;                 // list centres
+  const ListCentre* centre;           // list centres
   const Vec3* reference;              // gap list's positions at its build, or null
   const double* budget;               // and its budgets
   double now, horizon, exit_radius, box_edge;

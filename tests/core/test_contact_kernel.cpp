@@ -314,7 +314,8 @@ TEST_CASE("contact kernel: redraw records of every variant equal the scalar ones
     const double deadline = horizon - now;
     constexpr uint32_t no_partner = UINT32_MAX;
     std::vector<Kinematics> kin(n);
-    std::vector<Vec3> centre(n), reference(n);
+    std::vector<ListCentre> centre(n);
+    std::vector<Vec3> reference(n);
     std::vector<double> budget(n);
     const uint32_t outside = static_cast<uint32_t>((n + 2) * rng.uniform());  // >= n: none
     for (uint32_t i = 0; i < n; ++i) {
@@ -327,7 +328,7 @@ TEST_CASE("contact kernel: redraw records of every variant equal the scalar ones
       const double speed = u < 0.1 ? 0.0 : u < 0.5 ? 2.0 * rng.uniform() : 20.0 + 100.0 * rng.uniform();
       k.velocity = speed * Vec3(rng.normal(), rng.normal(), rng.normal()).normalized();
       const double v = rng.uniform(), from_centre = v < 0.1 ? 0.0 : v < 0.2 ? exit_radius : exit_radius * rng.uniform();
-      centre[i] = k.position - from_centre * Vec3(rng.normal(), rng.normal(), rng.normal()).normalized();
+      centre[i].centre = k.position - from_centre * Vec3(rng.normal(), rng.normal(), rng.normal()).normalized();
       const double swept = swept_length(k, deadline), slack = 0.05;
       budget[i] = rng.uniform() < 0.1 ? infinity : swept + slack;
       const double moved = i == outside ? 2.0 * slack : 0.5 * slack * rng.uniform();
@@ -347,7 +348,7 @@ TEST_CASE("contact kernel: redraw records of every variant equal the scalar ones
                                       std::fabs(c.y()), std::fabs(c.z())});
       within_oracle = within_oracle && within_gap_budget(budget[i], swept, box.nearby_image(r - c).squaredNorm(), extent,
                                                          near_oracle[i].reach < infinity, box.edge);
-      exit_oracle[i] = list_exit_time(k.position - centre[i], k.velocity, exit_radius, deadline);
+      exit_oracle[i] = list_exit_time(k.position - centre[i].centre, k.velocity, exit_radius, deadline);
       partner_oracle[i] = n;
       if (!(now + exit_oracle[i] < horizon)) exit_oracle[i] = deadline, partner_oracle[i] = no_partner;
       exits += partner_oracle[i] == n;
