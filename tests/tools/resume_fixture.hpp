@@ -6,8 +6,8 @@ namespace tools_test {
 
 // A small Brownian rough system (Coulomb friction mu = 0.5) with frequent checkpoints. The
 // equilibration uses the production dynamics (Brownian, Coulomb) and loose criteria, checked
-// every 150 time units, so that it lasts at least 150 (about 1.2 s on an idle core: with checks
-// every 10 or 40 the faster engine met them in 0.33 s, too short to be killed in the middle).
+// every 400 time units, so that it lasts at least 400 (about 1.5 s on an idle core: with checks
+// every 150 the faster engine met them in 0.4-0.6 s, too short to be killed in the middle).
 inline const std::vector<std::string> kill_config = sets({
     "system.n_particles=256",
     "system.packing_fraction=0.3",
@@ -15,7 +15,7 @@ inline const std::vector<std::string> kill_config = sets({
     "dynamics.friction=0.5",
     "run.checkpoint_interval_s=0.05",
     "equilibrate.dynamics=production",
-    "equilibrate.check_interval=150",
+    "equilibrate.check_interval=400",
     "equilibrate.min_msd_sigma2=0.2",
     "equilibrate.fs_threshold=0.3",
     "equilibrate.q6_max=0.15",

@@ -8,22 +8,41 @@ using namespace tools_test;
 
 namespace {
 
-// Runs program (with stage_args(in, out)) killed `kills` times: the first segment after its first
-// checkpoint appears plus a delay, later ones `delay` after the start; each later segment runs
-// with --resume. Then a final --resume to completion. Checks after every kill that the final
-// output does not exist yet and that the checkpoint is a complete, readable state file.
+// Waits until `proc` has written a checkpoint of a later time than `after` (read whole: a
+// checkpoint is replaced by a rename), or ends; false on timeout or end.
+bool wait_for_checkpoint_after(Process& proc, const fs::path& ckpt, double after, double timeout_s) {
+  const auto advanced = [&] {
+    try {
+      return fs::exists(ckpt) && edbd::io::read_state_file(ckpt).time > after;
+    } catch (const std::exception&) {
+      return false;  // replaced while being read: try again
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s) {
+    if (advanced()) return true;
+    if (proc.poll()) return advanced();
+    sleep_s(0.005);
+  }
+  return false;
+}
+
+// Runs program (with stage_args(in, out)) killed `kills` times, each segment `delay` after it wrote
+// a checkpoint later than the one it started from (every segment makes progress, however slowly
+// a loaded machine starts it up: checked); each later segment runs with --resume. Then a final
+// --resume to completion. Checks after every kill that the final output does not exist yet and
+// that the checkpoint is a complete, readable state file.
 void kill_and_resume(const std::string& program, const fs::path& in, const fs::path& out, int kills,
                      std::mt19937& rng, std::uniform_real_distribution<double>& delay, const fs::path& capture) {
   const fs::path ckpt = checkpoint_of(out);
   double previous_checkpoint_time = -1.0;
-  int advanced = 0;
   for (int k = 0; k < kills; ++k) {
     INFO("kill " << k + 1 << " of " << kills << " of " << program);
     std::vector<std::string> args = stage_args(in, out);
     if (k > 0) args.push_back("--resume");
     Process proc(program, args, capture);
     const double d = delay(rng);
-    if (k == 0) REQUIRE(wait_for_file(proc, ckpt, 20.0));
+    REQUIRE(wait_for_checkpoint_after(proc, ckpt, previous_checkpoint_time, 20.0));
     sleep_s(d);
     const bool ended_early = proc.poll();
     proc.kill(SIGKILL);
@@ -39,12 +58,9 @@ void kill_and_resume(const std::string& program, const fs::path& in, const fs::p
     edbd::io::StateFile c;
     REQUIRE_NOTHROW(c = edbd::io::read_state_file(ckpt));
     CHECK(c.engine.has_value());
-    if (c.time > previous_checkpoint_time) ++advanced;
+    CHECK(c.time > previous_checkpoint_time);
     previous_checkpoint_time = c.time;
   }
-  // The kills must have interrupted a run that made progress in between (not ten kills of the
-  // start-up).
-  CHECK(advanced >= kills / 2);
   std::vector<std::string> args = stage_args(in, out);
   args.push_back("--resume");
   const Result r = run(program, args, capture);
@@ -82,14 +98,14 @@ TEST_CASE("edbd-produce killed ten times and resumed gives the uninterrupted tra
   REQUIRE(r.seconds > 0.5);
   CHECK(listing(ref) == std::set<std::string>{"t.h5md"});
 
-  // Ten kills at fixed-seed pseudo-random moments, resumed each time. The delays, in [0.1, 0.35] s
-  // for an uninterrupted run of ~3.3 s (Release, one idle core; production 500 since the engine
-  // became faster: at 150 it took 0.8 s and the resumed segments made no progress), scale with the measured run
-  // (shorter on faster machines, longer on a loaded one) so that all ten kills hit a running
-  // program that made progress (checked).
+  // Ten kills at fixed-seed pseudo-random moments after each segment's first checkpoint, resumed
+  // each time. The delays, in [0.02, 0.15] s for an uninterrupted run of ~3.3 s (Release, one idle
+  // core), scale with the measured run (shorter on faster machines, longer on a loaded one) so
+  // that all ten kills hit a running program (checked): ten segments advance the run by about
+  // 10 (0.05 + 0.085) s, well short of its end.
   const double scale = std::clamp(r.seconds / 3.3, 0.3, 5.0);
   std::mt19937 rng(20240501u);
-  std::uniform_real_distribution<double> delay(0.10 * scale, 0.35 * scale);
+  std::uniform_real_distribution<double> delay(0.02 * scale, 0.15 * scale);
   const fs::path out = killed / "t.h5md";
   kill_and_resume(produce_program, b, out, 10, rng, delay, work.path());
   check_same_trajectory(ref_out, out);
@@ -115,7 +131,7 @@ TEST_CASE("edbd-equilibrate killed and resumed gives the uninterrupted state bit
   INFO("uninterrupted run: " << r.seconds << " s");
   REQUIRE(r.seconds > 0.5);
 
-  const double scale = std::clamp(r.seconds / 1.0, 0.3, 5.0);  // ~1 s on one idle core
+  const double scale = std::clamp(r.seconds / 1.5, 0.3, 5.0);  // ~1.5 s on one idle core
   std::mt19937 rng(424242u);
   std::uniform_real_distribution<double> delay(0.05 * scale, 0.15 * scale);
   const fs::path out = killed / "b.h5";
