@@ -394,7 +394,8 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
   const __m256d inf = _mm256_set1_pd(infinity), radius2 = _mm256_set1_pd(p.exit_radius * p.exit_radius);
   const __m256d sign = _mm256_set1_pd(-0.0);
   // near_record's bounds that do not depend on the particle
-  const bool bounds = deadline_1 >= 0x1p-100 && deadline_1 <= 0x1p100 && p.box_edge <= 0x1p40;
+  using namespace near_margin;
+  const bool bounds = deadline_1 >= min_deadline && deadline_1 <= max_deadline && p.box_edge <= max_length;
   const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(bounds ? -1 : 0));
   RedrawOutcome o{0.0, near && p.reference};
   __m256d latest = zero;
@@ -405,15 +406,15 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
     const RecordLanes r = record_lanes(q);
     const __m256d speed2 = dot_avx2(r.vx, r.vy, r.vz, r.vx, r.vy, r.vz);
     if (near) {
-      const __m256d s = _mm256_mul_pd(_mm256_mul_pd(_mm256_sqrt_pd(speed2), _mm256_set1_pd(1.0 + 0x1p-40)), deadline);
+      const __m256d s = _mm256_mul_pd(_mm256_mul_pd(_mm256_sqrt_pd(speed2), _mm256_set1_pd(swept_up)), deadline);
       const __m256d extent_r = _mm256_max_pd(_mm256_max_pd(abs_avx2(r.x), abs_avx2(r.y)), abs_avx2(r.z));
       const __m256d e = _mm256_add_pd(
           _mm256_mul_pd(_mm256_add_pd(_mm256_add_pd(r.a, s), _mm256_div_pd(_mm256_mul_pd(s, s), _mm256_add_pd(r.a, r.a))),
-                        _mm256_set1_pd(1.0 + 0x1p-18)),
-          _mm256_mul_pd(_mm256_set1_pd(0x1p-20), _mm256_add_pd(extent_r, half)));
-      __m256d bounded = _mm256_and_pd(all, _mm256_cmp_pd(r.a, _mm256_set1_pd(0x1p-40), _CMP_GE_OQ));
-      bounded = _mm256_and_pd(bounded, _mm256_cmp_pd(extent_r, _mm256_set1_pd(0x1p40), _CMP_LE_OQ));
-      bounded = _mm256_and_pd(bounded, _mm256_cmp_pd(e, _mm256_set1_pd(0x1p40), _CMP_LE_OQ));
+                        _mm256_set1_pd(reach_up)),
+          _mm256_mul_pd(_mm256_set1_pd(reach_absolute), _mm256_add_pd(extent_r, half)));
+      __m256d bounded = _mm256_and_pd(all, _mm256_cmp_pd(r.a, _mm256_set1_pd(min_radius), _CMP_GE_OQ));
+      bounded = _mm256_and_pd(bounded, _mm256_cmp_pd(extent_r, _mm256_set1_pd(max_length), _CMP_LE_OQ));
+      bounded = _mm256_and_pd(bounded, _mm256_cmp_pd(e, _mm256_set1_pd(max_length), _CMP_LE_OQ));
       __m128 cx = _mm256_cvtpd_ps(r.x), cy = _mm256_cvtpd_ps(r.y), cz = _mm256_cvtpd_ps(r.z);
       __m128 reach = _mm_blendv_ps(_mm_set1_ps(std::numeric_limits<float>::infinity()), _mm256_cvtpd_ps(e),
                                    _mm256_cvtpd_ps(bounded));  // a set lane converts to a NaN: sign bit set
@@ -430,11 +431,11 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
         const __m256d dz = nearby_image_avx2(_mm256_sub_pd(r.z, cz2), edge, half, minus_half);
         const __m256d d2 = dot_avx2(dx, dy, dz, dx, dy, dz), budget = _mm256_loadu_pd(p.budget + i);
         const __m256d room = _mm256_sub_pd(
-            _mm256_mul_pd(_mm256_sub_pd(budget, _mm256_mul_pd(_mm256_set1_pd(0x1p-40), _mm256_add_pd(extent, edge))),
-                          _mm256_set1_pd(1.0 - 0x1p-40)),
+            _mm256_mul_pd(_mm256_sub_pd(budget, _mm256_mul_pd(_mm256_set1_pd(budget_absolute), _mm256_add_pd(extent, edge))),
+                          _mm256_set1_pd(budget_down)),
             s);
         __m256d ok = _mm256_and_pd(bounded, _mm256_cmp_pd(room, zero, _CMP_GE_OQ));
-        ok = _mm256_and_pd(ok, _mm256_cmp_pd(d2, _mm256_mul_pd(_mm256_mul_pd(room, room), _mm256_set1_pd(1.0 - 0x1p-40)),
+        ok = _mm256_and_pd(ok, _mm256_cmp_pd(d2, _mm256_mul_pd(_mm256_mul_pd(room, room), _mm256_set1_pd(budget_down)),
                                              _CMP_LE_OQ));
         ok = _mm256_or_pd(ok, _mm256_cmp_pd(budget, inf, _CMP_NLT_UQ));  // !(budget < infinity)
         within = _mm256_movemask_pd(ok) == 0xF;

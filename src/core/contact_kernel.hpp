@@ -92,9 +92,21 @@ struct alignas(16) NearRecord {
   float x, y, z, reach;
 };
 static_assert(sizeof(NearRecord) == 16, "four floats");
+// The margins of the proofs (steps (1) and (7)), in one place for the scalar functions below and
+// the kernels' lanes (contact_kernel.cpp), which must compute the same bits.
+namespace near_margin {
+inline constexpr double swept_up = 1.0 + 0x1p-40;  // swept_length rounded up
+inline constexpr double reach_up = 1.0 + 0x1p-18;  // the reach's relative margin
+inline constexpr double reach_absolute = 0x1p-20;  // and its absolute one, per (p + L/2)
+inline constexpr double min_deadline = 0x1p-100, max_deadline = 0x1p100;  // bounded records only for
+inline constexpr double max_length = 0x1p40, min_radius = 0x1p-40;          // these T, L, p, e and a
+inline constexpr double budget_absolute = 0x1p-40;  // within_gap_budget's margin, per (P + L)
+inline constexpr double budget_down = 1.0 - 0x1p-40;  // and its roundings down
+}  // namespace near_margin
+
 // The swept length s = |v| T (rounded up: the computed norm errs by less than 3 eps).
 inline double swept_length(const Kinematics& k, double deadline) {
-  return std::sqrt(k.velocity.squaredNorm()) * (1.0 + 0x1p-40) * deadline;
+  return std::sqrt(k.velocity.squaredNorm()) * near_margin::swept_up * deadline;
 }
 // The record of one particle (radius > 0) for the deadline T and a swept length s >= |v| T, with
 // the reach of the proof.
@@ -102,9 +114,10 @@ inline NearRecord near_record(const Kinematics& k, double swept, double deadline
   const Vec3& r = k.position;
   const double p = std::max({std::fabs(r.x()), std::fabs(r.y()), std::fabs(r.z())});
   const double s = swept, a = k.radius;
-  const double e = (a + s + s * s / (2.0 * a)) * (1.0 + 0x1p-18) + 0x1p-20 * (p + 0.5 * box_edge);
-  const bool bounded = deadline >= 0x1p-100 && deadline <= 0x1p100 && box_edge <= 0x1p40 && a >= 0x1p-40 &&
-                       p <= 0x1p40 && e <= 0x1p40;
+  using namespace near_margin;
+  const double e = (a + s + s * s / (2.0 * a)) * reach_up + reach_absolute * (p + 0.5 * box_edge);
+  const bool bounded = deadline >= min_deadline && deadline <= max_deadline && box_edge <= max_length &&
+                       a >= min_radius && p <= max_length && e <= max_length;
   return {static_cast<float>(r.x()), static_cast<float>(r.y()), static_cast<float>(r.z()),
           bounded ? static_cast<float>(e) : std::numeric_limits<float>::infinity()};
 }
@@ -138,8 +151,9 @@ inline NearRecord near_record(const Kinematics& k, double swept, double deadline
 inline bool within_gap_budget(double budget, double swept, double displacement2, double extent, bool bounded,
                               double box_edge) {
   if (!(budget < std::numeric_limits<double>::infinity())) return true;
-  const double room = (budget - 0x1p-40 * (extent + box_edge)) * (1.0 - 0x1p-40) - swept;
-  return bounded && room >= 0.0 && displacement2 <= room * room * (1.0 - 0x1p-40);
+  using namespace near_margin;
+  const double room = (budget - budget_absolute * (extent + box_edge)) * budget_down - swept;
+  return bounded && room >= 0.0 && displacement2 <= room * room * budget_down;
 }
 struct NearCandidates {
   uint32_t considered, kept;
