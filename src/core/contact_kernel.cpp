@@ -8,9 +8,7 @@
 #include "core/box.hpp"
 #include "core/prediction.hpp"
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
+#include "core/vector_intrinsics.hpp"
 
 namespace edbd {
 
@@ -473,6 +471,128 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
   for (; i < count; ++i) redraw_record(p, i, near, exit_time, partner, o);
   return o;
 }
+
+// The AVX-512 variant: 8 candidates per vector (a 64-byte record is one zmm register), the
+// operations of contact_times_body lane by lane, masked tails. AVX-512F only.
+#define EDBD_HAVE_AVX512_VARIANT 1
+#define EDBD_AVX512 __attribute__((target("avx512f"), always_inline)) inline
+struct RecordLanes8 {
+  __m512d x, y, z, t, vx, vy, vz, a;
+};
+// The columns of eight records q[0..7]: 256-bit halves of records l and l + 2 side by side, then
+// the 4 x 4 transposes of both halves at once.
+EDBD_AVX512 void transpose8(const __m512d (&r)[4], __m512d& c0, __m512d& c1, __m512d& c2, __m512d& c3) {
+  // r[0] = q0 | q2, r[1] = q1 | q3, r[2] = q4 | q6, r[3] = q5 | q7 (four doubles of each)
+  const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);  // x0 x1 z0 z1 x2 x3 z2 z3
+  const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
+  c0 = _mm512_shuffle_f64x2(t0, t2, 0x88), c2 = _mm512_shuffle_f64x2(t0, t2, 0xDD);
+  c1 = _mm512_shuffle_f64x2(t1, t3, 0x88), c3 = _mm512_shuffle_f64x2(t1, t3, 0xDD);
+}
+EDBD_AVX512 __m512d halves(const double* a, const double* b) {
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(a)), _mm256_load_pd(b), 1);
+}
+EDBD_AVX512 RecordLanes8 record_lanes8(const Kinematics* const (&q)[8]) {
+  constexpr int row[4][2] = {{0, 2}, {1, 3}, {4, 6}, {5, 7}};
+  __m512d lo[4], hi[4];
+  for (int m = 0; m < 4; ++m) {
+    lo[m] = halves(&q[row[m][0]]->position.x(), &q[row[m][1]]->position.x());  // x, y, z, local time
+    hi[m] = halves(&q[row[m][0]]->velocity.x(), &q[row[m][1]]->velocity.x());  // vx, vy, vz, radius
+  }
+  RecordLanes8 r;
+  transpose8(lo, r.x, r.y, r.z, r.t);
+  transpose8(hi, r.vx, r.vy, r.vz, r.a);
+  return r;
+}
+EDBD_AVX512 RecordLanes8 probe_lanes8(const ContactProbe& p) {
+  return {_mm512_set1_pd(p.position.x()), _mm512_set1_pd(p.position.y()), _mm512_set1_pd(p.position.z()),
+          _mm512_set1_pd(p.now),          _mm512_set1_pd(p.velocity.x()), _mm512_set1_pd(p.velocity.y()),
+          _mm512_set1_pd(p.velocity.z()), _mm512_set1_pd(p.radius)};
+}
+// Candidates k .. k+7 (past the end, ids[0]) and their lanes.
+EDBD_AVX512 __mmask8 block_records8(const Kinematics* kin, const uint32_t* ids, uint32_t count, uint32_t k,
+                                    const Kinematics* (&q)[8]) {
+  for (uint32_t l = 0; l < 8; ++l) q[l] = kin + ids[k + l < count ? k + l : 0];
+  return static_cast<__mmask8>(count - k >= 8 ? 0xFF : (1u << (count - k)) - 1);
+}
+EDBD_AVX512 __m512d nearby_image8(__m512d d, __m512d edge, __m512d half, __m512d minus_half) {
+  d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, half, _CMP_GT_OQ), d, edge);
+  return _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, minus_half, _CMP_LT_OQ), d, edge);
+}
+EDBD_AVX512 __m512d dot8(__m512d a0, __m512d a1, __m512d a2, __m512d b0, __m512d b1, __m512d b2) {
+  return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a0, b0), _mm512_mul_pd(a1, b1)), _mm512_mul_pd(a2, b2));
+}
+// predict_collision's time of probes p and candidates q, lane by lane, as quadratic_block_avx2
+// and contact_times_avx2.
+template <bool all_at_now>
+EDBD_AVX512 __m512d contact_times8(RecordLanes8 q, const RecordLanes8& p, double box_edge) {
+  const __m512d edge = _mm512_set1_pd(box_edge), half = _mm512_set1_pd(0.5 * box_edge);
+  const __m512d minus_half = _mm512_set1_pd(-(0.5 * box_edge));
+  if constexpr (!all_at_now) {
+    const __m512d dt = _mm512_sub_pd(p.t, q.t);
+    q.x = _mm512_add_pd(q.x, _mm512_mul_pd(q.vx, dt));
+    q.y = _mm512_add_pd(q.y, _mm512_mul_pd(q.vy, dt));
+    q.z = _mm512_add_pd(q.z, _mm512_mul_pd(q.vz, dt));
+  }
+  const __m512d dx = nearby_image8(_mm512_sub_pd(p.x, q.x), edge, half, minus_half);
+  const __m512d dy = nearby_image8(_mm512_sub_pd(p.y, q.y), edge, half, minus_half);
+  const __m512d dz = nearby_image8(_mm512_sub_pd(p.z, q.z), edge, half, minus_half);
+  const __m512d ux = _mm512_sub_pd(p.vx, q.vx), uy = _mm512_sub_pd(p.vy, q.vy), uz = _mm512_sub_pd(p.vz, q.vz);
+  const __m512d sigma = _mm512_add_pd(p.a, q.a);
+  const __m512d b = dot8(dx, dy, dz, ux, uy, uz);
+  const __m512d c = _mm512_sub_pd(dot8(dx, dy, dz, dx, dy, dz), _mm512_mul_pd(sigma, sigma));
+  const __m512d disc = _mm512_sub_pd(_mm512_mul_pd(b, b), _mm512_mul_pd(dot8(ux, uy, uz, ux, uy, uz), c));
+  const __m512d zero = _mm512_setzero_pd(), inf = _mm512_set1_pd(infinity);
+  const __mmask8 negative = _mm512_cmp_pd_mask(disc, zero, _CMP_LT_OQ);
+  const __m512d root = _mm512_div_pd(c, _mm512_sub_pd(_mm512_sqrt_pd(_mm512_mask_mov_pd(disc, negative, zero)), b));
+  __m512d tk = _mm512_mask_mov_pd(root, negative, inf);
+  tk = _mm512_mask_mov_pd(tk, _mm512_cmp_pd_mask(c, zero, _CMP_LE_OQ), zero);
+  return _mm512_mask_mov_pd(tk, _mm512_cmp_pd_mask(b, zero, _CMP_GE_OQ), inf);
+}
+
+__attribute__((target("avx512f"))) void contact_times_at_now_avx512(const Kinematics* kin, const uint32_t* ids,
+                                                                    uint32_t count, const ContactProbe& p,
+                                                                    double* tau) {
+  const RecordLanes8 probe = probe_lanes8(p);
+  for (uint32_t k = 0; k < count; k += 8) {
+    const Kinematics* q[8];
+    const __mmask8 valid = block_records8(kin, ids, count, k, q);
+    _mm512_mask_storeu_pd(tau + k, valid, contact_times8<true>(record_lanes8(q), probe, p.box_edge));
+  }
+}
+
+// As earliest_contact_avx2: per lane the first strict minimum, then the smallest index among the
+// lanes' equal minima.
+__attribute__((target("avx512f"))) EarliestContact earliest_contact_avx512(const Kinematics* kin, const uint32_t* ids,
+                                                                           uint32_t count, const ContactProbe& p,
+                                                                           double deadline) {
+  const RecordLanes8 probe = probe_lanes8(p);
+  __m512d best = _mm512_set1_pd(deadline);
+  __m512i index = _mm512_set1_epi64(count), lane = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m512i eight = _mm512_set1_epi64(8);
+  for (uint32_t k = 0; k < count; k += 8, lane = _mm512_add_epi64(lane, eight)) {
+    const Kinematics* q[8];
+    const __mmask8 valid = block_records8(kin, ids, count, k, q);
+    const __m512d tk = contact_times8<false>(record_lanes8(q), probe, p.box_edge);
+    const __mmask8 earlier = _mm512_mask_cmp_pd_mask(valid, tk, best, _CMP_LT_OQ);
+    best = _mm512_mask_mov_pd(best, earlier, tk);
+    index = _mm512_mask_mov_epi64(index, earlier, lane);
+  }
+  const double tau = _mm512_reduce_min_pd(best);
+  if (!(tau < deadline)) return {deadline, count};
+  const __mmask8 at = _mm512_cmp_pd_mask(best, _mm512_set1_pd(tau), _CMP_EQ_OQ);
+  return {tau, static_cast<uint32_t>(_mm512_mask_reduce_min_epi64(at, index))};
+}
+
+__attribute__((target("avx512f"))) void pair_times_at_now_avx512(const Kinematics* kin, const uint32_t* first,
+                                                                 const uint32_t* second, uint32_t count,
+                                                                 double box_edge, double* tau) {
+  for (uint32_t k = 0; k < count; k += 8) {
+    const Kinematics *p[8], *q[8];
+    const __mmask8 valid = block_records8(kin, first, count, k, p);
+    block_records8(kin, second, count, k, q);
+    _mm512_mask_storeu_pd(tau + k, valid, contact_times8<true>(record_lanes8(q), record_lanes8(p), box_edge));
+  }
+}
 #endif
 
 const ContactKernels sse2_kernels{"sse2", contact_times_at_now_sse2, earliest_contact_sse2,
@@ -483,6 +603,11 @@ const ContactKernels avx2_kernels{"avx2", contact_times_at_now_avx2, earliest_co
                                   near_candidates_avx2, near_pairs_avx2, pair_times_at_now_avx2,
                                   redraw_records_avx2};
 #endif
+#ifdef EDBD_HAVE_AVX512_VARIANT
+const ContactKernels avx512_kernels{"avx512", contact_times_at_now_avx512, earliest_contact_avx512,
+                                    near_candidates_avx2, near_pairs_avx2, pair_times_at_now_avx512,
+                                    redraw_records_avx2};
+#endif
 
 }  // namespace
 
@@ -490,6 +615,9 @@ std::vector<ContactKernels> available_contact_kernels() {
   std::vector<ContactKernels> v{sse2_kernels};
 #ifdef EDBD_HAVE_AVX2_VARIANT
   if (__builtin_cpu_supports("avx2")) v.push_back(avx2_kernels);
+#endif
+#ifdef EDBD_HAVE_AVX512_VARIANT
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f")) v.push_back(avx512_kernels);
 #endif
   return v;
 }

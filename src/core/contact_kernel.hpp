@@ -6,7 +6,8 @@
 // order, of predict_collision() (prediction.hpp) on the separation given by Box::nearby_image:
 // correctly rounded IEEE adds, multiplies, divisions and square roots only (no FMA), so every
 // instruction set gives the same bits. The widest variant the CPU supports is chosen once at
-// start-up (SSE2, the x86-64 baseline, or AVX2); tests compare all variants bit for bit.
+// start-up (SSE2, the x86-64 baseline, AVX2, or AVX-512F: 8 candidates a vector for the contact
+// times, the AVX2 pre-filter and redraw kernels); tests compare all variants bit for bit.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

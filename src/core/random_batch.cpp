@@ -8,8 +8,9 @@
 #include <bit>
 #include <cstdint>
 
+#include "core/vector_intrinsics.hpp"
+
 #if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
 #define EDBD_HAVE_AVX2_VARIANT 1
 #endif
 
@@ -62,6 +63,32 @@ EDBD_AVX2 void philox4(__m256i (&c)[sets][4], const RoundKeys& keys) {
       w[1] = p1;
       w[3] = p0;
     }
+}
+// The blocks of the 4 x sets counters c[set][word] (philox4 or philox8).
+using PhiloxBlocks = void (*)(__m256i (&c)[sets][4], const RoundKeys& keys);
+
+// philox4 in 8 lanes, sets 2 m and 2 m + 1 in one register, the rounds' three-way xors in one
+// ternary logic op (AVX-512F: 32 registers, no spills). Called, not inlined, from the AVX2 code.
+__attribute__((target("avx512f"), noinline)) void philox8(__m256i (&c)[sets][4], const RoundKeys& keys) {
+  static_assert(sets % 2 == 0);
+  __m512i w[sets / 2][4];
+  for (int s = 0; s < sets / 2; ++s)
+    for (int j = 0; j < 4; ++j) w[s][j] = _mm512_inserti64x4(_mm512_castsi256_si512(c[2 * s][j]), c[2 * s + 1][j], 1);
+  const __m512i m0 = _mm512_set1_epi64(philox_detail::M0), m1 = _mm512_set1_epi64(philox_detail::M1);
+  constexpr int xor3 = 0x96;  // a ^ b ^ c
+  for (const auto& k : keys.k) {
+    const __m512i k0 = _mm512_broadcast_i64x4(k[0]), k1 = _mm512_broadcast_i64x4(k[1]);
+    for (auto& x : w) {
+      const __m512i p0 = _mm512_mul_epu32(x[0], m0), p1 = _mm512_mul_epu32(x[2], m1);
+      x[0] = _mm512_ternarylogic_epi64(_mm512_srli_epi64(p1, 32), x[1], k0, xor3);
+      x[2] = _mm512_ternarylogic_epi64(_mm512_srli_epi64(p0, 32), x[3], k1, xor3);
+      x[1] = p1;
+      x[3] = p0;
+    }
+  }
+  for (int s = 0; s < sets / 2; ++s)
+    for (int j = 0; j < 4; ++j)
+      c[2 * s][j] = _mm512_castsi512_si256(w[s][j]), c[2 * s + 1][j] = _mm512_extracti64x4_epi64(w[s][j], 1);
 }
 
 // The layers of normal(u)'s fast path for a triple's first trials, whose k = b 2^21 (b = b_k, a
@@ -184,6 +211,7 @@ EDBD_AVX2 void triples4(uint32_t index, int lanes, double* o, Chunk& c) {
 
 // The triples of streams index, ..., index + streams_per_step - 1 of the batch (substreams
 // first + index, ...) into o, as triples4.
+template <PhiloxBlocks philox>
 EDBD_AVX2 void triples_step(const RoundKeys& keys, uint64_t stream, uint32_t first, uint32_t index, int lanes,
                             double* o, Chunk& c) {
   __m256i b[sets][4];
@@ -192,7 +220,7 @@ EDBD_AVX2 void triples_step(const RoundKeys& keys, uint64_t stream, uint32_t fir
     set_counters(b[s], _mm256_setzero_si256(), _mm256_add_epi64(_mm256_set1_epi64x(f), _mm256_set_epi64x(3, 2, 1, 0)),
                  stream);  // block 0
   }
-  philox4(b, keys);
+  philox(b, keys);
   for (int s = 0; s < sets; ++s)
     for (int j = 0; j < 4; ++j)
       _mm256_store_si256(reinterpret_cast<__m256i*>(c.block0[(index - c.begin) / 4 + s][j]), b[s][j]);
@@ -226,6 +254,7 @@ struct WedgeThenTrial {
 // accepted ones), from their blocks 0 and 1, streams_per_step blocks 1 at a time: by
 // WedgeThenTrial where it applies and its new trial is not needed or passes (about 97 % of the
 // streams), else by normal_triple() (which overwrites the selected value then).
+template <PhiloxBlocks philox>
 EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t stream, uint32_t first,
                                  const Chunk& c, double* out) {
   for (uint32_t j0 = 0; j0 < c.size; j0 += streams_per_step) {
@@ -236,7 +265,7 @@ EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t 
       set_counters(b[s], _mm256_set1_epi64x(1),
                    _mm256_set_epi64x(substream(4 * s + 3), substream(4 * s + 2), substream(4 * s + 1), substream(4 * s)),
                    stream);  // block 1
-    philox4(b, keys);
+    philox(b, keys);
     alignas(32) uint64_t word[sets][4][4];
     for (int s = 0; s < sets; ++s)
       for (int w = 0; w < 4; ++w) _mm256_store_si256(reinterpret_cast<__m256i*>(word[s][w]), b[s][w]);
@@ -270,8 +299,8 @@ EDBD_AVX2 void complete_rejected(uint64_t seed, const RoundKeys& keys, uint64_t 
   }
 }
 
-__attribute__((target("avx2"))) void normal_triples_avx2(uint64_t seed, uint64_t stream, uint32_t first,
-                                                         uint32_t count, double* out) {
+template <PhiloxBlocks philox>
+EDBD_AVX2 void normal_triples_body(uint64_t seed, uint64_t stream, uint32_t first, uint32_t count, double* out) {
   static_assert(chunk % streams_per_step == 0);
   const RoundKeys keys = round_keys(seed);
   for (uint32_t c = 0; c < count; c += chunk) {
@@ -280,14 +309,24 @@ __attribute__((target("avx2"))) void normal_triples_avx2(uint64_t seed, uint64_t
     ch.begin = c;
     uint32_t l = c;
     for (; end - l >= streams_per_step; l += streams_per_step)
-      triples_step(keys, stream, first, l, streams_per_step, out + 3 * std::size_t{l}, ch);
+      triples_step<philox>(keys, stream, first, l, streams_per_step, out + 3 * std::size_t{l}, ch);
     if (l < end) {  // the last, partial step
       double rest[3 * streams_per_step];
-      triples_step(keys, stream, first, l, static_cast<int>(end - l), rest, ch);
+      triples_step<philox>(keys, stream, first, l, static_cast<int>(end - l), rest, ch);
       std::copy_n(rest, 3 * (end - l), out + 3 * std::size_t{l});
     }
-    complete_rejected(seed, keys, stream, first, ch, out);
+    complete_rejected<philox>(seed, keys, stream, first, ch, out);
   }
+}
+
+__attribute__((target("avx2"))) void normal_triples_avx2(uint64_t seed, uint64_t stream, uint32_t first,
+                                                         uint32_t count, double* out) {
+  normal_triples_body<philox4>(seed, stream, first, count, out);
+}
+// The AVX2 code with philox8's blocks.
+__attribute__((target("avx2"))) void normal_triples_avx512(uint64_t seed, uint64_t stream, uint32_t first,
+                                                           uint32_t count, double* out) {
+  normal_triples_body<philox8>(seed, stream, first, count, out);
 }
 #endif
 
@@ -297,6 +336,7 @@ std::vector<NormalTriplesVariant> available_normal_triples() {
   std::vector<NormalTriplesVariant> v{{"scalar", normal_triples_scalar}};
 #ifdef EDBD_HAVE_AVX2_VARIANT
   if (__builtin_cpu_supports("avx2")) v.push_back({"avx2", normal_triples_avx2});
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f")) v.push_back({"avx512", normal_triples_avx512});
 #endif
   return v;
 }

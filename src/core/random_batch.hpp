@@ -3,7 +3,8 @@
 // stream, substream = particle id) at once, bitwise equal to normal_triple() (random.hpp, which
 // documents the layout: one Philox block per triple). The Philox blocks of sixteen streams per
 // step are computed in the lanes of vector registers, four streams per vector in 64-bit lanes
-// (integer arithmetic: the same bits on every instruction set); the ziggurat's fast path then takes the words; a stream with a first trial
+// (eight with AVX-512F; integer arithmetic: the same bits on every instruction set); the
+// ziggurat's fast path then takes the words (AVX2 lanes in both variants); a stream with a first trial
 // the fast path rejects (about 4.4 % of them) is completed after the vector work of its chunk of
 // streams, from its blocks 0 and 1 (block 1 computed in vector lanes as well): the common case (one
 // failed trial, in a wedge) without a branch on the wedge test's outcome, the rest by normal_triple().

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "core/box.hpp"
@@ -79,8 +80,9 @@ TEST_CASE("contact kernel: every variant equals the scalar prediction bit for bi
   REQUIRE(!variants.empty());
   int compared = 0, mismatches = 0, finite = 0, zero = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
-    const uint32_t count = 1 + static_cast<uint32_t>(seed % contact_batch);
     for (bool at_now : {true, false}) {
+      // earliest contact takes any count: up to three batches, every tail length of the lanes
+      const uint32_t count = 1 + static_cast<uint32_t>(seed % (at_now ? contact_batch : 3 * contact_batch));
       const Scene s = make_scene(seed, count, at_now);
       for (const ContactKernels& v : variants) {
         // earliest contact, with a deadline that cuts some of the candidates
@@ -119,6 +121,18 @@ TEST_CASE("contact kernel: every variant equals the scalar prediction bit for bi
   CHECK(compared > 10000);
 }
 
+TEST_CASE("contact kernel: every instruction set of this CPU has its variant, the widest is chosen", "[contact kernel]") {
+  std::vector<std::string> names;
+  for (const ContactKernels& v : available_contact_kernels()) names.emplace_back(v.name);
+  std::vector<std::string> expected{"sse2"};
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2")) expected.emplace_back("avx2");
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f")) expected.emplace_back("avx512");
+#endif
+  CHECK(names == expected);
+  CHECK(names.back() == contact_kernels().name);
+}
+
 TEST_CASE("contact kernel: ties go to the first candidate in list order", "[contact kernel]") {
   // Five identical approaching partners (same contact time, particles 1..5) and a receding one
   // (particle 0), listed in the order 0, 3, 1, 2, 4, 5: the earliest contact is list position 1,
@@ -142,6 +156,11 @@ TEST_CASE("contact kernel: ties go to the first candidate in list order", "[cont
     const EarliestContact none = v.earliest_after_free_flight(kin.data(), order.data(), 6, probe, 1.0);
     CHECK(none.index == 6);
     CHECK(none.tau == 1.0);
+    // Across vectors: tied partners at list positions 6, 9 and 17 (lane 6 of the first 8 lanes,
+    // lane 1 of the next two; lanes 2, 1, 1 of 4), the receding particle everywhere else.
+    std::vector<uint32_t> longer(20, 0);
+    longer[6] = 3, longer[9] = 1, longer[17] = 2;
+    CHECK(v.earliest_after_free_flight(kin.data(), longer.data(), 20, probe, infinity).index == 6);
   }
 }
 

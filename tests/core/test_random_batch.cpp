@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "core/random.hpp"
@@ -47,6 +48,18 @@ TEST_CASE("random batch: normal triples equal normal_triple() bit for bit", "[ra
   INFO(checked << " batches, " << slow << " streams needed the slow path");
   CHECK(mismatches == 0);
   CHECK(slow > 30);  // the slow path is exercised (expected 4.5 % of 5481 streams)
+}
+
+TEST_CASE("random batch: every instruction set of this CPU has its variant, the widest is chosen", "[random batch]") {
+  std::vector<std::string> names;
+  for (const NormalTriplesVariant& v : available_normal_triples()) names.emplace_back(v.name);
+  std::vector<std::string> expected{"scalar"};
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2")) expected.emplace_back("avx2");
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f")) expected.emplace_back("avx512");
+#endif
+  CHECK(names == expected);
+  CHECK(names.back() == normal_triples_variant().name);
 }
 
 namespace {
