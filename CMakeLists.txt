@@ -7,9 +7,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# No -ffast-math and no -march=native: results must be bitwise reproducible across machines.
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -ffp-contract=off -fno-math-errno")
-add_compile_options(-Wall -Wextra -Wpedantic)
+# No -ffast-math and no -march=native: results must be bitwise reproducible across machines. No
+# contraction into FMA in any build type (GCC contracts by default where a kernel's target has FMA).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno")
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 

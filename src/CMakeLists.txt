@@ -5,10 +5,8 @@ target_include_directories(edbd_base INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 # Layer 1: the engine library (no I/O, no CLI).
 file(GLOB EDBD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_library(edbd_core STATIC ${EDBD_CORE_SOURCES})
-# Values unchanged; lets the compiler vectorise the selects of the batched kernels. No contraction
-# into FMA in any build type (GCC contracts by default; the AVX-512 variant's target has FMA).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/contact_kernel.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-trapping-math;-ffp-contract=off")
+# Values unchanged; lets the compiler vectorise the selects of the batched kernels.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/contact_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(edbd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(edbd_core PUBLIC Eigen3::Eigen)
 # The program version for provenance (core/version.hpp), written again at every build
