@@ -1,10 +1,15 @@
 #pragma once
-// Symmetric near-neighbour lists with a fixed capacity per particle, stored flat: particle i's
-// neighbours are ids_[i * capacity, i * capacity + count_[i]). The capacity is the longest list
-// so far plus a little: it grows in steps of two (a list rarely outgrows it, and every list pays
-// for the longest one).
+// Symmetric near-neighbour lists, each contiguous and in its exact order (push at the end, erase
+// moves the last into the hole). A list of at most `stride` entries sits in the particle's own
+// slot of the inline array; a longer one moves as a whole into a slot of the spill pool (stride
+// `wide` >= the longest list), whose index it leaves in the first word of its inline slot, and
+// moves back when it shrinks to `stride` again. The inline stride widens by one when the spill
+// pool would outgrow one more inline column (spilled x wide > N entries): it settles where the
+// few longest lists spill (phi = 0.45: stride 15 for a mean of 12.8), instead of every list
+// paying for the longest one. Only the layout changes, never the order of a list.
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace edbd {
@@ -12,19 +17,22 @@ namespace edbd {
 class NeighbourLists {
  public:
   NeighbourLists() = default;
-  NeighbourLists(std::size_t n_particles, uint32_t capacity)
-      : capacity_(capacity), ids_(n_particles * capacity), count_(n_particles, 0) {}
+  // `stride`: the inline entries a list starts with (it widens as the lists need).
+  NeighbourLists(std::size_t n_particles, uint32_t stride)
+      : NeighbourLists(n_particles, stride, stride + 4) {}
 
-  const uint32_t* begin(uint32_t i) const { return ids_.data() + std::size_t{i} * capacity_; }
-  const uint32_t* end(uint32_t i) const { return begin(i) + count_[i]; }
+  const uint32_t* begin(uint32_t i) const { return data(i); }
+  const uint32_t* end(uint32_t i) const { return data(i) + count_[i]; }
   uint32_t count(uint32_t i) const { return count_[i]; }
-  // Starts loading i's list (its count and the lines of its slot) ahead of use; no effect on results.
+  // Starts loading i's count and inline slot ahead of use (a spilled list is not fetched); no
+  // effect on results.
   void prefetch(uint32_t i) const {
     __builtin_prefetch(&count_[i]);
-    __builtin_prefetch(begin(i));
-    __builtin_prefetch(begin(i) + capacity_ - 1);
+    __builtin_prefetch(inline_.data() + std::size_t{i} * stride_);
+    __builtin_prefetch(inline_.data() + std::size_t{i} * stride_ + stride_ - 1);
   }
-  uint32_t capacity() const { return capacity_; }
+  uint32_t stride() const { return stride_; }
+  uint32_t spilled() const { return spilled_; }  // lists in the spill pool
   // The pairs listed (each is in both lists).
   uint64_t pairs() const {
     uint64_t entries = 0;
@@ -33,47 +41,110 @@ class NeighbourLists {
   }
 
   // Appends j to i's list only (restoring saved lists, which are symmetric as a whole).
-  void append(uint32_t i, uint32_t j) {
-    if (count_[i] == capacity_) grow();
-    push(i, j);
-  }
+  void append(uint32_t i, uint32_t j) { push(i, j); }
   // Adds j to i's list and i to j's list.
   void link(uint32_t i, uint32_t j) {
-    if (count_[i] == capacity_ || count_[j] == capacity_) grow();
     push(i, j);
     push(j, i);
   }
   // Removes i from the lists of all its neighbours and empties i's list.
   void unlink_all(uint32_t i) {
-    for (const uint32_t* p = begin(i); p != end(i); ++p) erase(*p, i);
+    for (const uint32_t* p = begin(i); p != end(i); ++p) erase(*p, i);  // never moves i's list
+    if (count_[i] > stride_) release(inline_[std::size_t{i} * stride_]);
     count_[i] = 0;
   }
-  // Empties every list (capacity kept).
-  void clear() { std::fill(count_.begin(), count_.end(), 0); }
+  // Empties every list (strides kept).
+  void clear() {
+    std::fill(count_.begin(), count_.end(), 0);
+    pool_.clear();
+    free_slot_ = no_slot;
+    spilled_ = 0;
+  }
   std::size_t memory_bytes() const {
-    return ids_.capacity() * sizeof(uint32_t) + count_.capacity() * sizeof(uint16_t);
+    return (inline_.capacity() + pool_.capacity()) * sizeof(uint32_t) + count_.capacity() * sizeof(uint16_t);
   }
 
  private:
-  void push(uint32_t i, uint32_t j) { ids_[std::size_t{i} * capacity_ + count_[i]++] = j; }
-  void erase(uint32_t i, uint32_t j) {
-    uint32_t* first = ids_.data() + std::size_t{i} * capacity_;
-    uint32_t* last = first + count_[i];
-    uint32_t* p = std::find(first, last, j);
-    if (p != last) *p = *(last - 1), --count_[i];
-  }
-  void grow() {
-    const uint32_t wider = capacity_ + 2;
-    std::vector<uint32_t> ids(count_.size() * wider);
-    for (std::size_t i = 0; i < count_.size(); ++i)
-      std::copy_n(ids_.data() + i * capacity_, count_[i], ids.data() + i * wider);
-    ids_.swap(ids);
-    capacity_ = wider;
+  static constexpr uint32_t no_slot = UINT32_MAX;
+
+  NeighbourLists(std::size_t n_particles, uint32_t stride, uint32_t wide)
+      : stride_(stride), wide_(wide), inline_(n_particles * stride), count_(n_particles, 0) {}
+
+  bool is_spilled(uint32_t i) const { return count_[i] > stride_; }
+  uint32_t* data(uint32_t i) { return const_cast<uint32_t*>(std::as_const(*this).data(i)); }
+  const uint32_t* data(uint32_t i) const {
+    const uint32_t* slot = inline_.data() + std::size_t{i} * stride_;
+    return is_spilled(i) ? pool_.data() + std::size_t{*slot} * wide_ : slot;
   }
 
-  uint32_t capacity_ = 0;
-  std::vector<uint32_t> ids_;
+  void push(uint32_t i, uint32_t j) {
+    const uint32_t c = count_[i];
+    if (c == stride_) {
+      if (std::size_t{spilled_ + 1} * wide_ > count_.size())
+        relayout(stride_ + 1, std::max(wide_, stride_ + 2));  // then i's list stays inline
+      else
+        spill(i);
+    } else if (c == wide_) {
+      relayout(stride_, wide_ + 2);
+    }
+    ++count_[i];  // first: it decides where the list now lies
+    data(i)[c] = j;
+  }
+  void erase(uint32_t i, uint32_t j) {
+    uint32_t* first = data(i);
+    uint32_t* last = first + count_[i];
+    uint32_t* p = std::find(first, last, j);
+    if (p == last) return;
+    *p = *(last - 1);
+    if (--count_[i] == stride_) {  // back into its inline slot
+      uint32_t* slot = inline_.data() + std::size_t{i} * stride_;
+      const uint32_t spill_slot = *slot;
+      std::copy_n(first, stride_, slot);
+      release(spill_slot);
+    }
+  }
+
+  // Moves i's full inline list (count == stride) into a spill slot.
+  void spill(uint32_t i) {
+    uint32_t* slot = inline_.data() + std::size_t{i} * stride_;
+    const uint32_t s = take();
+    std::copy_n(slot, stride_, pool_.data() + std::size_t{s} * wide_);
+    *slot = s;
+  }
+  uint32_t take() {
+    ++spilled_;
+    if (free_slot_ != no_slot) {
+      const uint32_t s = free_slot_;
+      free_slot_ = pool_[std::size_t{s} * wide_];
+      return s;
+    }
+    if (pool_.size() + wide_ > pool_.capacity())  // by an eighth (resize would double it)
+      pool_.reserve(pool_.size() + (pool_.size() / 8 / wide_ + 16) * wide_);
+    pool_.resize(pool_.size() + wide_);
+    return static_cast<uint32_t>(pool_.size() / wide_ - 1);
+  }
+  void release(uint32_t s) {  // free slots form a list through their first words
+    --spilled_;
+    pool_[std::size_t{s} * wide_] = free_slot_;
+    free_slot_ = s;
+  }
+  void relayout(uint32_t stride, uint32_t wide) {
+    NeighbourLists wider(count_.size(), stride, wide);
+    for (uint32_t i = 0; i < count_.size(); ++i) {
+      wider.count_[i] = count_[i];
+      if (wider.is_spilled(i)) wider.inline_[std::size_t{i} * stride] = wider.take();
+      std::copy_n(data(i), count_[i], wider.data(i));
+    }
+    *this = std::move(wider);
+  }
+
+  uint32_t stride_ = 0;               // inline entries per particle
+  uint32_t wide_ = 0;                 // entries per spill slot
+  std::vector<uint32_t> inline_;      // particle i's slot at i * stride_
+  std::vector<uint32_t> pool_;        // spill slots of wide_ entries
   std::vector<uint16_t> count_;
+  uint32_t free_slot_ = no_slot;      // first free spill slot
+  uint32_t spilled_ = 0;
 };
 
 }  // namespace edbd

@@ -28,8 +28,9 @@ void check_options(const SimulationOptions& o) {
 
 double max_contact_distance(const ParticleState& s) { return 2.0 * s.max_radius(); }
 
-// Neighbours a list holds before the lists first grow (a dense liquid has about 12).
-constexpr uint32_t initial_list_capacity = 16;
+// Inline entries of a neighbour list to start with (neighbour_lists.hpp: the stride widens to what
+// the lists need; a dense liquid has about 12 neighbours).
+constexpr uint32_t initial_list_stride = 8;
 
 // Skin of the near-neighbour lists: skin_fraction contact distances, widened in dilute systems
 // so that a list holds about 8 particles (lists are then rebuilt rarely), and narrowed where
@@ -66,7 +67,7 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
   for (double t : particles.local_time)
     if (t != now_) throw std::invalid_argument("all particles must start at the same time");
   take_particles(std::move(particles));
-  neighbours_ = NeighbourLists(n, initial_list_capacity);
+  neighbours_ = NeighbourLists(n, initial_list_stride);
   orientation_reference_ = now_;
   initialise_flags();
   list_centre_.resize(n);
@@ -189,7 +190,7 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
   if (std::isfinite(options_.translational_redraw_interval) != std::isfinite(e.horizon))
     bad("Brownian horizon does not match dt_t of the options");
   take_particles(std::move(e.particles));
-  neighbours_ = NeighbourLists(n, initial_list_capacity);
+  neighbours_ = NeighbourLists(n, initial_list_stride);
   now_ = e.time;
   horizon_ = e.horizon;
   next_redraw_index_ = e.next_redraw_index;
