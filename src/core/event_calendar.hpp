@@ -11,8 +11,9 @@
 //    overflow list and move into the ring when the ring reaches them;
 //  - infinite keys (no event) are not stored.
 // w and M only affect speed, never the order: they are re-chosen from the key distribution at
-// every rebuild() and when the calendar runs badly. Memory is fixed at rebuild (3 ints per
-// particle and one per bucket); updates never allocate.
+// every rebuild() and when the calendar runs badly. Memory is fixed at rebuild (2 ints per
+// particle and one per bucket) but for the heap, which grows to the largest current bucket seen
+// (a few events; reserving room for all N cost 4 bytes a particle).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -205,7 +206,6 @@ class EventCalendar {
     const auto n = static_cast<uint32_t>(times_->size());
     link_.assign(n, Link{0, absent});
     heap_.clear();
-    heap_.reserve(n);
     uint32_t buckets = 16;
     while (buckets < n) buckets *= 2;
     head_.assign(buckets + 1, end_of_list);
