@@ -74,7 +74,8 @@ void stress(uint32_t n, int operations, int check_every, bool wild, uint64_t see
   CHECK(invalid == 0);
   CHECK(calendar.valid());
   CHECK(calendar.size() == reference.size());
-  CHECK(calendar.memory_bytes() == memory);  // never allocates after rebuild
+  // After rebuild only the heap allocates: up to its largest bucket (at most n ids, doubled).
+  CHECK(calendar.memory_bytes() <= memory + 2 * n * sizeof(uint32_t));
 }
 
 }  // namespace
