@@ -6,7 +6,9 @@
 // moves back when it shrinks to `stride` again. The inline stride widens by one when the spill
 // pool would outgrow one more inline column (spilled x wide > N entries): it settles where the
 // few longest lists spill (phi = 0.45: stride 15 for a mean of 12.8), instead of every list
-// paying for the longest one. Only the layout changes, never the order of a list.
+// paying for the longest one. Only the layout changes, never the order of a list. The pool follows
+// the inline slots in one array, grown by N/8 entries: a separate pool, reallocated as it grew,
+// left its old blocks as resident holes in the heap (+11 B a particle of RSS at N = 1e5).
 #include <algorithm>
 #include <cstdint>
 #include <utility>
@@ -28,8 +30,8 @@ class NeighbourLists {
   // effect on results.
   void prefetch(uint32_t i) const {
     __builtin_prefetch(&count_[i]);
-    __builtin_prefetch(inline_.data() + std::size_t{i} * stride_);
-    __builtin_prefetch(inline_.data() + std::size_t{i} * stride_ + stride_ - 1);
+    __builtin_prefetch(entries_.data() + std::size_t{i} * stride_);
+    __builtin_prefetch(entries_.data() + std::size_t{i} * stride_ + stride_ - 1);
   }
   uint32_t stride() const { return stride_; }
   uint32_t spilled() const { return spilled_; }  // lists in the spill pool
@@ -50,31 +52,33 @@ class NeighbourLists {
   // Removes i from the lists of all its neighbours and empties i's list.
   void unlink_all(uint32_t i) {
     for (const uint32_t* p = begin(i); p != end(i); ++p) erase(*p, i);  // never moves i's list
-    if (count_[i] > stride_) release(inline_[std::size_t{i} * stride_]);
+    if (count_[i] > stride_) release(entries_[std::size_t{i} * stride_]);
     count_[i] = 0;
   }
   // Empties every list (strides kept).
   void clear() {
     std::fill(count_.begin(), count_.end(), 0);
-    pool_.clear();
+    entries_.resize(count_.size() * stride_);
     free_slot_ = no_slot;
     spilled_ = 0;
   }
   std::size_t memory_bytes() const {
-    return (inline_.capacity() + pool_.capacity()) * sizeof(uint32_t) + count_.capacity() * sizeof(uint16_t);
+    return entries_.capacity() * sizeof(uint32_t) + count_.capacity() * sizeof(uint16_t);
   }
 
  private:
   static constexpr uint32_t no_slot = UINT32_MAX;
 
   NeighbourLists(std::size_t n_particles, uint32_t stride, uint32_t wide)
-      : stride_(stride), wide_(wide), inline_(n_particles * stride), count_(n_particles, 0) {}
+      : stride_(stride), wide_(wide), entries_(n_particles * stride), count_(n_particles, 0) {}
 
   bool is_spilled(uint32_t i) const { return count_[i] > stride_; }
+  const uint32_t* pool() const { return entries_.data() + count_.size() * stride_; }
+  uint32_t* pool() { return entries_.data() + count_.size() * stride_; }
   uint32_t* data(uint32_t i) { return const_cast<uint32_t*>(std::as_const(*this).data(i)); }
   const uint32_t* data(uint32_t i) const {
-    const uint32_t* slot = inline_.data() + std::size_t{i} * stride_;
-    return is_spilled(i) ? pool_.data() + std::size_t{*slot} * wide_ : slot;
+    const uint32_t* slot = entries_.data() + std::size_t{i} * stride_;
+    return is_spilled(i) ? pool() + std::size_t{*slot} * wide_ : slot;
   }
 
   void push(uint32_t i, uint32_t j) {
@@ -97,7 +101,7 @@ class NeighbourLists {
     if (p == last) return;
     *p = *(last - 1);
     if (--count_[i] == stride_) {  // back into its inline slot
-      uint32_t* slot = inline_.data() + std::size_t{i} * stride_;
+      uint32_t* slot = entries_.data() + std::size_t{i} * stride_;
       const uint32_t spill_slot = *slot;
       std::copy_n(first, stride_, slot);
       release(spill_slot);
@@ -106,33 +110,34 @@ class NeighbourLists {
 
   // Moves i's full inline list (count == stride) into a spill slot.
   void spill(uint32_t i) {
-    uint32_t* slot = inline_.data() + std::size_t{i} * stride_;
-    const uint32_t s = take();
-    std::copy_n(slot, stride_, pool_.data() + std::size_t{s} * wide_);
+    const uint32_t s = take();  // first: it may move the array
+    uint32_t* slot = entries_.data() + std::size_t{i} * stride_;
+    std::copy_n(slot, stride_, pool() + std::size_t{s} * wide_);
     *slot = s;
   }
   uint32_t take() {
     ++spilled_;
     if (free_slot_ != no_slot) {
       const uint32_t s = free_slot_;
-      free_slot_ = pool_[std::size_t{s} * wide_];
+      free_slot_ = pool()[std::size_t{s} * wide_];
       return s;
     }
-    if (pool_.size() + wide_ > pool_.capacity())  // by an eighth (resize would double it)
-      pool_.reserve(pool_.size() + (pool_.size() / 8 / wide_ + 16) * wide_);
-    pool_.resize(pool_.size() + wide_);
-    return static_cast<uint32_t>(pool_.size() / wide_ - 1);
+    if (entries_.size() + wide_ > entries_.capacity())  // by N/8 entries (resize would double it)
+      entries_.reserve(entries_.size() + (count_.size() / 8 / wide_ + 16) * wide_);
+    const std::size_t s = (entries_.size() - count_.size() * stride_) / wide_;
+    entries_.resize(entries_.size() + wide_);
+    return static_cast<uint32_t>(s);
   }
   void release(uint32_t s) {  // free slots form a list through their first words
     --spilled_;
-    pool_[std::size_t{s} * wide_] = free_slot_;
+    pool()[std::size_t{s} * wide_] = free_slot_;
     free_slot_ = s;
   }
   void relayout(uint32_t stride, uint32_t wide) {
     NeighbourLists wider(count_.size(), stride, wide);
     for (uint32_t i = 0; i < count_.size(); ++i) {
       wider.count_[i] = count_[i];
-      if (wider.is_spilled(i)) wider.inline_[std::size_t{i} * stride] = wider.take();
+      if (wider.is_spilled(i)) wider.entries_[std::size_t{i} * stride] = wider.take();
       std::copy_n(data(i), count_[i], wider.data(i));
     }
     *this = std::move(wider);
@@ -140,8 +145,7 @@ class NeighbourLists {
 
   uint32_t stride_ = 0;               // inline entries per particle
   uint32_t wide_ = 0;                 // entries per spill slot
-  std::vector<uint32_t> inline_;      // particle i's slot at i * stride_
-  std::vector<uint32_t> pool_;        // spill slots of wide_ entries
+  std::vector<uint32_t> entries_;     // particle i's inline slot at i * stride_, then the spill slots
   std::vector<uint16_t> count_;
   uint32_t free_slot_ = no_slot;      // first free spill slot
   uint32_t spilled_ = 0;

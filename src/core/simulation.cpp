@@ -30,7 +30,7 @@ double max_contact_distance(const ParticleState& s) { return 2.0 * s.max_radius(
 
 // Inline entries of a neighbour list to start with (neighbour_lists.hpp: the stride widens to what
 // the lists need; a dense liquid has about 12 neighbours).
-constexpr uint32_t initial_list_stride = 8;
+constexpr uint32_t initial_list_stride = 12;
 
 // Skin of the near-neighbour lists: skin_fraction contact distances, widened in dilute systems
 // so that a list holds about 8 particles (lists are then rebuilt rarely), and narrowed where
