@@ -8,7 +8,7 @@
 // few longest lists spill (phi = 0.45: stride 15 for a mean of 12.8), instead of every list
 // paying for the longest one. Only the layout changes, never the order of a list. The pool follows
 // the inline slots in one array, grown by N/8 entries: a separate pool, reallocated as it grew,
-// left its old blocks as resident holes in the heap (+11 B a particle of RSS at N = 1e5).
+// left its old blocks as resident holes in the heap (N = 1e5: 11.5 instead of 5.2 B a particle).
 #include <algorithm>
 #include <cstdint>
 #include <utility>
