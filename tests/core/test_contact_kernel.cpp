@@ -15,6 +15,7 @@
 #include "core/contact_kernel.hpp"
 #include "core/prediction.hpp"
 #include "core/random.hpp"
+#include "support/instruction_sets.hpp"
 
 using namespace edbd;
 
@@ -124,12 +125,7 @@ TEST_CASE("contact kernel: every variant equals the scalar prediction bit for bi
 TEST_CASE("contact kernel: every instruction set of this CPU has its variant, the widest is chosen", "[contact kernel]") {
   std::vector<std::string> names;
   for (const ContactKernels& v : available_contact_kernels()) names.emplace_back(v.name);
-  std::vector<std::string> expected{"sse2"};
-#if defined(__x86_64__) && defined(__GNUC__)
-  if (__builtin_cpu_supports("avx2")) expected.emplace_back("avx2");
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f")) expected.emplace_back("avx512");
-#endif
-  CHECK(names == expected);
+  CHECK(names == test_support::expected_variant_names("sse2"));
   CHECK(names.back() == contact_kernels().name);
 }
 

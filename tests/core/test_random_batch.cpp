@@ -11,6 +11,7 @@
 
 #include "core/random.hpp"
 #include "core/random_batch.hpp"
+#include "support/instruction_sets.hpp"
 
 using namespace edbd;
 
@@ -53,12 +54,7 @@ TEST_CASE("random batch: normal triples equal normal_triple() bit for bit", "[ra
 TEST_CASE("random batch: every instruction set of this CPU has its variant, the widest is chosen", "[random batch]") {
   std::vector<std::string> names;
   for (const NormalTriplesVariant& v : available_normal_triples()) names.emplace_back(v.name);
-  std::vector<std::string> expected{"scalar"};
-#if defined(__x86_64__) && defined(__GNUC__)
-  if (__builtin_cpu_supports("avx2")) expected.emplace_back("avx2");
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f")) expected.emplace_back("avx512");
-#endif
-  CHECK(names == expected);
+  CHECK(names == test_support::expected_variant_names("scalar"));
   CHECK(names.back() == normal_triples_variant().name);
 }
 
