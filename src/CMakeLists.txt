@@ -5,8 +5,10 @@ target_include_directories(edbd_base INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 # Layer 1: the engine library (no I/O, no CLI).
 file(GLOB EDBD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_library(edbd_core STATIC ${EDBD_CORE_SOURCES})
-# Values unchanged; lets the compiler vectorise the selects of the batched kernels.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/contact_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# Values unchanged; lets the compiler vectorise the selects of the batched kernels. Its lane
+# templates pass vectors only between always-inlined functions: the ABI notes would be noise.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/contact_kernel.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-trapping-math;-Wno-psabi")
 target_include_directories(edbd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(edbd_core PUBLIC Eigen3::Eigen)
 # The program version for provenance (core/version.hpp), written again at every build

@@ -1,9 +1,11 @@
 // Variants of the batched contact-time kernel (contact_kernel.hpp). This file is compiled with
 // -fno-trapping-math (floating-point values unchanged; it lets the compiler evaluate both arms
-// of the selects below, i.e. vectorise), see src/CMakeLists.txt.
+// of the selects below, i.e. vectorise) and -Wno-psabi (the lane templates below pass vectors
+// between always-inlined functions: no call, no ABI), see src/CMakeLists.txt.
 #include "core/contact_kernel.hpp"
 
 #include <cmath>
+#include <cstddef>
 
 #include "core/box.hpp"
 #include "core/prediction.hpp"
@@ -14,7 +16,76 @@ namespace edbd {
 
 namespace {
 
-// One body for all variants; inlined into each target-specific wrapper below.
+// The contact-time arithmetic, written once for every variant: templates of a lane type V, one
+// double (SSE2: the loop of contact_times_body is vectorised) or a GCC vector of doubles, whose
+// +, -, *, /, comparisons and selects act lane by lane with the scalar IEEE operations. The
+// templates carry no target: always inlined into a kernel, they are compiled for its instruction
+// set (AVX2: 4 lanes and blends, AVX-512F: 8 lanes and mask registers).
+inline double lane_sqrt(double x) { return std::sqrt(x); }
+#if defined(__x86_64__) && defined(__GNUC__)
+using Lanes4 = double __attribute__((vector_size(32)));
+using Lanes8 = double __attribute__((vector_size(64)));
+// Not always_inline: GCC would inline them first into the templates, which have no target, and
+// refuse; they are inlined into the kernels with the templates (objdump: no calls).
+__attribute__((target("avx2"))) inline Lanes4 lane_sqrt(Lanes4 x) { return _mm256_sqrt_pd(x); }
+__attribute__((target("avx512f"))) inline Lanes8 lane_sqrt(Lanes8 x) { return _mm512_sqrt_pd(x); }
+#endif
+
+// x in every lane (lane by lane: GCC makes the one broadcast instruction of it).
+template <class V>
+[[gnu::always_inline]] inline V broadcast(double x) {
+  V v;
+  for (std::size_t l = 0; l < sizeof(V) / sizeof(double); ++l) v[l] = x;
+  return v;
+}
+template <>
+inline double broadcast<double>(double x) {
+  return x;
+}
+// Box::nearby_image of one component.
+template <class V>
+[[gnu::always_inline]] inline V nearby_image(V d, double edge, double half) {
+  d = d > half ? d - edge : d;
+  return d < -half ? d + edge : d;
+}
+// (a0 b0 + a1 b1) + a2 b2, the order of Eigen's 3-vector dot product.
+template <class V>
+[[gnu::always_inline]] inline V dot(V a0, V a1, V a2, V b0, V b1, V b2) {
+  return (a0 * b0 + a1 * b1) + a2 * b2;
+}
+
+// The columns of candidate records (x, y, z, local time, velocity, radius), or of probes.
+template <class V>
+struct RecordLanes {
+  V x, y, z, t, vx, vy, vz, a;
+};
+template <class V>
+[[gnu::always_inline]] inline RecordLanes<V> probe_lanes(const ContactProbe& p) {
+  return {broadcast<V>(p.position.x()), broadcast<V>(p.position.y()), broadcast<V>(p.position.z()),
+          broadcast<V>(p.now),          broadcast<V>(p.velocity.x()), broadcast<V>(p.velocity.y()),
+          broadcast<V>(p.velocity.z()), broadcast<V>(p.radius)};
+}
+
+// predict_collision's time of probes p and candidates q (after q's free flight to p.t unless
+// all_at_now), lane by lane: b = dr.dv, c = |dr|^2 - sigma^2, disc = b^2 - |dv|^2 c.
+template <bool all_at_now, class V>
+[[gnu::always_inline]] inline V contact_times(RecordLanes<V> q, const RecordLanes<V>& p, double edge) {
+  if constexpr (!all_at_now) {
+    const V dt = p.t - q.t;  // free flight to now (Simulation::advance)
+    q.x = q.x + q.vx * dt, q.y = q.y + q.vy * dt, q.z = q.z + q.vz * dt;
+  }
+  const double half = 0.5 * edge;
+  const V dx = nearby_image(p.x - q.x, edge, half), dy = nearby_image(p.y - q.y, edge, half),
+          dz = nearby_image(p.z - q.z, edge, half);
+  const V ux = p.vx - q.vx, uy = p.vy - q.vy, uz = p.vz - q.vz, sigma = p.a + q.a;
+  const V b = dot(dx, dy, dz, ux, uy, uz), c = dot(dx, dy, dz, dx, dy, dz) - sigma * sigma;
+  const V disc = b * b - dot(ux, uy, uz, ux, uy, uz) * c;
+  const V root = c / (lane_sqrt(disc < 0.0 ? 0.0 : disc) - b);  // = c/(-b + sqrt(disc))
+  const V tk = disc < 0.0 ? infinity : root;
+  return b >= 0.0 ? infinity : c <= 0.0 ? 0.0 : tk;
+}
+
+// The scalar variant: the candidates' records gathered into columns, then one loop.
 template <bool all_at_now>
 [[gnu::always_inline]] inline void contact_times_body(const Kinematics* kin, const uint32_t* ids,
                                                       uint32_t count, const ContactProbe& p,
@@ -26,30 +97,10 @@ template <bool all_at_now>
     x[k] = q.position.x(), y[k] = q.position.y(), z[k] = q.position.z(), t[k] = q.local_time;
     vx[k] = q.velocity.x(), vy[k] = q.velocity.y(), vz[k] = q.velocity.z(), a[k] = q.radius;
   }
-  const double rx = p.position.x(), ry = p.position.y(), rz = p.position.z();
-  const double wx = p.velocity.x(), wy = p.velocity.y(), wz = p.velocity.z();
-  const double edge = p.box_edge, half = 0.5 * edge, now = p.now, ai = p.radius;
-  for (uint32_t k = 0; k < count; ++k) {
-    double px = x[k], py = y[k], pz = z[k];
-    if constexpr (!all_at_now) {
-      const double dt = now - t[k];  // free flight to now (Simulation::advance)
-      px = px + vx[k] * dt, py = py + vy[k] * dt, pz = pz + vz[k] * dt;
-    }
-    double dx = rx - px, dy = ry - py, dz = rz - pz;
-    // Box::nearby_image, one component after the other
-    dx = dx > half ? dx - edge : dx, dx = dx < -half ? dx + edge : dx;
-    dy = dy > half ? dy - edge : dy, dy = dy < -half ? dy + edge : dy;
-    dz = dz > half ? dz - edge : dz, dz = dz < -half ? dz + edge : dz;
-    const double ux = wx - vx[k], uy = wy - vy[k], uz = wz - vz[k], sigma = ai + a[k];
-    // predict_collision: b = dr.dv, c = |dr|^2 - sigma^2, disc = b^2 - |dv|^2 c
-    const double b = (dx * ux + dy * uy) + dz * uz;
-    const double c = ((dx * dx + dy * dy) + dz * dz) - sigma * sigma;
-    const double disc = b * b - ((ux * ux + uy * uy) + uz * uz) * c;
-    const double root = c / (std::sqrt(disc < 0.0 ? 0.0 : disc) - b);  // = c/(-b + sqrt(disc))
-    double tk = disc < 0.0 ? infinity : root;
-    tk = c <= 0.0 ? 0.0 : tk;
-    tau[k] = b >= 0.0 ? infinity : tk;
-  }
+  const RecordLanes<double> probe = probe_lanes<double>(p);
+  for (uint32_t k = 0; k < count; ++k)
+    tau[k] = contact_times<all_at_now>(RecordLanes<double>{x[k], y[k], z[k], t[k], vx[k], vy[k], vz[k], a[k]}, probe,
+                                       p.box_edge);
 }
 
 void contact_times_at_now_sse2(const Kinematics* kin, const uint32_t* ids, uint32_t count,
@@ -143,17 +194,8 @@ RedrawOutcome redraw_records_sse2(const RedrawParticles& p, uint32_t count, Near
 #if defined(__x86_64__) && defined(__GNUC__)
 #define EDBD_HAVE_AVX2_VARIANT 1
 #define EDBD_AVX2 __attribute__((target("avx2"), always_inline)) inline
-// Box::nearby_image of one component.
-EDBD_AVX2 __m256d nearby_image_avx2(__m256d d, __m256d edge, __m256d half, __m256d minus_half) {
-  d = _mm256_blendv_pd(d, _mm256_sub_pd(d, edge), _mm256_cmp_pd(d, half, _CMP_GT_OQ));
-  return _mm256_blendv_pd(d, _mm256_add_pd(d, edge), _mm256_cmp_pd(d, minus_half, _CMP_LT_OQ));
-}
-// (a0 b0 + a1 b1) + a2 b2, the order of Eigen's 3-vector dot product.
-EDBD_AVX2 __m256d dot_avx2(__m256d a0, __m256d a1, __m256d a2, __m256d b0, __m256d b1, __m256d b2) {
-  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a0, b0), _mm256_mul_pd(a1, b1)), _mm256_mul_pd(a2, b2));
-}
 // Rows r[0..3] -> columns c0..c3 of a 4 x 4 block.
-EDBD_AVX2 void transpose_avx2(const __m256d (&r)[4], __m256d& c0, __m256d& c1, __m256d& c2, __m256d& c3) {
+EDBD_AVX2 void transpose_avx2(const __m256d (&r)[4], Lanes4& c0, Lanes4& c1, Lanes4& c2, Lanes4& c3) {
   const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
   const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
   c0 = _mm256_permute2f128_pd(t0, t2, 0x20), c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
@@ -161,81 +203,35 @@ EDBD_AVX2 void transpose_avx2(const __m256d (&r)[4], __m256d& c0, __m256d& c1, _
 }
 
 // The columns of four records q[0..3] (x0..x3, y0..y3, ...): loaded whole (two 32-byte halves
-// each) and transposed; or a probe broadcast.
-struct RecordLanes {
-  __m256d x, y, z, t, vx, vy, vz, a;
-};
-EDBD_AVX2 RecordLanes record_lanes(const Kinematics* const (&q)[4]) {
+// each) and transposed.
+EDBD_AVX2 RecordLanes<Lanes4> record_lanes(const Kinematics* const (&q)[4]) {
   __m256d lo[4], hi[4];
   for (int l = 0; l < 4; ++l) {
     lo[l] = _mm256_load_pd(&q[l]->position.x());  // x, y, z, local time
     hi[l] = _mm256_load_pd(&q[l]->velocity.x());  // vx, vy, vz, radius
   }
-  RecordLanes r;
+  RecordLanes<Lanes4> r;
   transpose_avx2(lo, r.x, r.y, r.z, r.t);
   transpose_avx2(hi, r.vx, r.vy, r.vz, r.a);
   return r;
 }
-EDBD_AVX2 RecordLanes probe_lanes(const ContactProbe& p) {
-  return {_mm256_set1_pd(p.position.x()), _mm256_set1_pd(p.position.y()), _mm256_set1_pd(p.position.z()),
-          _mm256_set1_pd(p.now),          _mm256_set1_pd(p.velocity.x()), _mm256_set1_pd(p.velocity.y()),
-          _mm256_set1_pd(p.velocity.z()), _mm256_set1_pd(p.radius)};
-}
 
-// The pair quadratic of probes p and candidates q, lane by lane (predict_collision's b = dr.dv,
-// c = |dr|^2 - sigma^2, and |dv|^2): the operations of contact_times_body, in its order.
-struct QuadraticBlock {
-  __m256d b, c, speed2;
-};
-template <bool all_at_now>
-EDBD_AVX2 QuadraticBlock quadratic_block_avx2(RecordLanes q, const RecordLanes& p, double box_edge) {
-  const __m256d edge = _mm256_set1_pd(box_edge), half = _mm256_set1_pd(0.5 * box_edge);
-  const __m256d minus_half = _mm256_set1_pd(-(0.5 * box_edge));
-  if constexpr (!all_at_now) {
-    const __m256d dt = _mm256_sub_pd(p.t, q.t);
-    q.x = _mm256_add_pd(q.x, _mm256_mul_pd(q.vx, dt));
-    q.y = _mm256_add_pd(q.y, _mm256_mul_pd(q.vy, dt));
-    q.z = _mm256_add_pd(q.z, _mm256_mul_pd(q.vz, dt));
-  }
-  const __m256d dx = nearby_image_avx2(_mm256_sub_pd(p.x, q.x), edge, half, minus_half);
-  const __m256d dy = nearby_image_avx2(_mm256_sub_pd(p.y, q.y), edge, half, minus_half);
-  const __m256d dz = nearby_image_avx2(_mm256_sub_pd(p.z, q.z), edge, half, minus_half);
-  const __m256d ux = _mm256_sub_pd(p.vx, q.vx), uy = _mm256_sub_pd(p.vy, q.vy), uz = _mm256_sub_pd(p.vz, q.vz);
-  const __m256d sigma = _mm256_add_pd(p.a, q.a);
-  return {dot_avx2(dx, dy, dz, ux, uy, uz),
-          _mm256_sub_pd(dot_avx2(dx, dy, dz, dx, dy, dz), _mm256_mul_pd(sigma, sigma)),
-          dot_avx2(ux, uy, uz, ux, uy, uz)};
-}
-template <bool all_at_now>
-EDBD_AVX2 QuadraticBlock quadratic_block_avx2(const Kinematics* const (&q)[4], const ContactProbe& p) {
-  return quadratic_block_avx2<all_at_now>(record_lanes(q), probe_lanes(p), p.box_edge);
-}
-
-// predict_collision's time from the quadratic, lane by lane.
-EDBD_AVX2 __m256d contact_times_avx2(const QuadraticBlock& g) {
-  const __m256d zero = _mm256_setzero_pd(), inf = _mm256_set1_pd(infinity);
-  const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(g.b, g.b), _mm256_mul_pd(g.speed2, g.c));
-  const __m256d negative = _mm256_cmp_pd(disc, zero, _CMP_LT_OQ);
-  const __m256d root = _mm256_div_pd(g.c, _mm256_sub_pd(_mm256_sqrt_pd(_mm256_blendv_pd(disc, zero, negative)), g.b));
-  __m256d tk = _mm256_blendv_pd(root, inf, negative);
-  tk = _mm256_blendv_pd(tk, zero, _mm256_cmp_pd(g.c, zero, _CMP_LE_OQ));
-  return _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(g.b, zero, _CMP_GE_OQ));
-}
-
-// Candidates k .. k+3; past the end, candidate ids[0] fills the lanes (results unused).
-EDBD_AVX2 void block_records(const Kinematics* kin, const uint32_t* ids, uint32_t count, uint32_t k,
-                             const Kinematics* (&q)[4]) {
-  for (uint32_t l = 0; l < 4; ++l) q[l] = kin + ids[k + l < count ? k + l : 0];
+// Candidates k .. k+W-1; past the end, candidate ids[0] fills the lanes (results unused).
+template <uint32_t W>
+[[gnu::always_inline]] inline void block_records(const Kinematics* kin, const uint32_t* ids, uint32_t count,
+                                                 uint32_t k, const Kinematics* (&q)[W]) {
+  for (uint32_t l = 0; l < W; ++l) q[l] = kin + ids[k + l < count ? k + l : 0];
 }
 
 __attribute__((target("avx2"))) void contact_times_at_now_avx2(const Kinematics* kin, const uint32_t* ids,
                                                                uint32_t count, const ContactProbe& p,
                                                                double* tau) {
+  const RecordLanes<Lanes4> probe = probe_lanes<Lanes4>(p);
   for (uint32_t k = 0; k < count; k += 4) {
     const Kinematics* q[4];
     block_records(kin, ids, count, k, q);
     alignas(32) double out[4];
-    _mm256_store_pd(out, contact_times_avx2(quadratic_block_avx2<true>(q, p)));
+    _mm256_store_pd(out, contact_times<true>(record_lanes(q), probe, p.box_edge));
     for (uint32_t l = 0; l < 4 && k + l < count; ++l) tau[k + l] = out[l];
   }
 }
@@ -245,6 +241,7 @@ __attribute__((target("avx2"))) void contact_times_at_now_avx2(const Kinematics*
 __attribute__((target("avx2"))) EarliestContact earliest_contact_avx2(const Kinematics* kin, const uint32_t* ids,
                                                                       uint32_t count, const ContactProbe& p,
                                                                       double deadline) {
+  const RecordLanes<Lanes4> probe = probe_lanes<Lanes4>(p);
   __m256d best = _mm256_set1_pd(deadline), index = _mm256_set1_pd(static_cast<double>(count));
   __m256d lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
   const __m256d four = _mm256_set1_pd(4.0), end = _mm256_set1_pd(static_cast<double>(count));
@@ -252,7 +249,7 @@ __attribute__((target("avx2"))) EarliestContact earliest_contact_avx2(const Kine
   for (uint32_t k = 0; k < count; k += 4, lane = _mm256_add_pd(lane, four)) {
     const Kinematics* q[4];
     block_records(kin, ids, count, k, q);
-    __m256d tk = contact_times_avx2(quadratic_block_avx2<false>(q, p));
+    __m256d tk = contact_times<false>(record_lanes(q), probe, p.box_edge);
     tk = _mm256_blendv_pd(tk, inf, _mm256_cmp_pd(lane, end, _CMP_GE_OQ));  // past the end
     const __m256d earlier = _mm256_cmp_pd(tk, best, _CMP_LT_OQ);
     best = _mm256_blendv_pd(best, tk, earlier);
@@ -274,7 +271,7 @@ __attribute__((target("avx2"))) void pair_times_at_now_avx2(const Kinematics* ki
     const Kinematics *p[4], *q[4];
     block_records(kin, first, count, k, p);
     block_records(kin, second, count, k, q);
-    _mm256_storeu_pd(tau + k, contact_times_avx2(quadratic_block_avx2<true>(record_lanes(q), record_lanes(p), box_edge)));
+    _mm256_storeu_pd(tau + k, contact_times<true>(record_lanes(q), record_lanes(p), box_edge));
   }
 }
 
@@ -371,7 +368,7 @@ __attribute__((target("avx2"))) uint32_t near_pairs_avx2(const NearRecord* near,
 
 // Columns of the 3-vectors v[0..3] (x0..x3, y0..y3, z0..z3): three unaligned loads, blends and
 // lane permutations.
-EDBD_AVX2 void vec3_lanes(const Vec3* v, __m256d& x, __m256d& y, __m256d& z) {
+EDBD_AVX2 void vec3_lanes(const Vec3* v, Lanes4& x, Lanes4& y, Lanes4& z) {
   const double* d = v->data();
   const __m256d m0 = _mm256_loadu_pd(d), m1 = _mm256_loadu_pd(d + 4), m2 = _mm256_loadu_pd(d + 8);
   x = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(m0, m2, 0b0010), m1, 0b0100), _MM_SHUFFLE(1, 2, 3, 0));
@@ -387,8 +384,8 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
                                                                   uint32_t* partner) {
   const double deadline_1 = p.horizon - p.now;
   const __m256d deadline = _mm256_set1_pd(deadline_1), now = _mm256_set1_pd(p.now), horizon = _mm256_set1_pd(p.horizon);
-  const __m256d edge = _mm256_set1_pd(p.box_edge), half = _mm256_set1_pd(0.5 * p.box_edge);
-  const __m256d minus_half = _mm256_set1_pd(-(0.5 * p.box_edge)), zero = _mm256_setzero_pd();
+  const double box_edge = p.box_edge, half_edge = 0.5 * box_edge;
+  const __m256d edge = _mm256_set1_pd(box_edge), half = _mm256_set1_pd(half_edge), zero = _mm256_setzero_pd();
   const __m256d inf = _mm256_set1_pd(infinity), radius2 = _mm256_set1_pd(p.exit_radius * p.exit_radius);
   const __m256d sign = _mm256_set1_pd(-0.0);
   // near_record's bounds that do not depend on the particle
@@ -401,8 +398,8 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
   uint32_t i = 0;
   for (; i + 4 <= count; i += 4) {
     const Kinematics* const q[4] = {p.kin + i, p.kin + i + 1, p.kin + i + 2, p.kin + i + 3};
-    const RecordLanes r = record_lanes(q);
-    const __m256d speed2 = dot_avx2(r.vx, r.vy, r.vz, r.vx, r.vy, r.vz);
+    const RecordLanes<Lanes4> r = record_lanes(q);
+    const __m256d speed2 = dot(r.vx, r.vy, r.vz, r.vx, r.vy, r.vz);
     if (near) {
       const __m256d s = _mm256_mul_pd(_mm256_mul_pd(_mm256_sqrt_pd(speed2), _mm256_set1_pd(swept_up)), deadline);
       const __m256d extent_r = _mm256_max_pd(_mm256_max_pd(abs_avx2(r.x), abs_avx2(r.y)), abs_avx2(r.z));
@@ -420,14 +417,14 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
       _mm_store_ps(&near[i].x, cx), _mm_store_ps(&near[i + 1].x, cy), _mm_store_ps(&near[i + 2].x, cz);
       _mm_store_ps(&near[i + 3].x, reach);
       if (within) {
-        __m256d cx2, cy2, cz2;
+        Lanes4 cx2, cy2, cz2;
         vec3_lanes(p.reference + i, cx2, cy2, cz2);
         const __m256d extent =
             _mm256_max_pd(extent_r, _mm256_max_pd(_mm256_max_pd(abs_avx2(cx2), abs_avx2(cy2)), abs_avx2(cz2)));
-        const __m256d dx = nearby_image_avx2(_mm256_sub_pd(r.x, cx2), edge, half, minus_half);
-        const __m256d dy = nearby_image_avx2(_mm256_sub_pd(r.y, cy2), edge, half, minus_half);
-        const __m256d dz = nearby_image_avx2(_mm256_sub_pd(r.z, cz2), edge, half, minus_half);
-        const __m256d d2 = dot_avx2(dx, dy, dz, dx, dy, dz), budget = _mm256_loadu_pd(p.budget + i);
+        const Lanes4 dx = nearby_image(r.x - cx2, box_edge, half_edge);
+        const Lanes4 dy = nearby_image(r.y - cy2, box_edge, half_edge);
+        const Lanes4 dz = nearby_image(r.z - cz2, box_edge, half_edge);
+        const __m256d d2 = dot(dx, dy, dz, dx, dy, dz), budget = _mm256_loadu_pd(p.budget + i);
         const __m256d room = _mm256_sub_pd(
             _mm256_mul_pd(_mm256_sub_pd(budget, _mm256_mul_pd(_mm256_set1_pd(budget_absolute), _mm256_add_pd(extent, edge))),
                           _mm256_set1_pd(budget_down)),
@@ -442,15 +439,15 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
     // list_exit_time of d = position - centre
     const __m256d rows[4] = {_mm256_load_pd(&p.centre[i].centre.x()), _mm256_load_pd(&p.centre[i + 1].centre.x()),
                              _mm256_load_pd(&p.centre[i + 2].centre.x()), _mm256_load_pd(&p.centre[i + 3].centre.x())};
-    __m256d cx, cy, cz, radius;
+    Lanes4 cx, cy, cz, radius;
     transpose_avx2(rows, cx, cy, cz, radius);
-    const __m256d dx = _mm256_sub_pd(r.x, cx), dy = _mm256_sub_pd(r.y, cy), dz = _mm256_sub_pd(r.z, cz);
-    const __m256d d2 = dot_avx2(dx, dy, dz, dx, dy, dz);
+    const Lanes4 dx = r.x - cx, dy = r.y - cy, dz = r.z - cz;
+    const __m256d d2 = dot(dx, dy, dz, dx, dy, dz);
     const __m256d inside = _mm256_cmp_pd(
         _mm256_mul_pd(_mm256_set1_pd(2.0), _mm256_add_pd(d2, _mm256_mul_pd(_mm256_mul_pd(speed2, deadline), deadline))),
         radius2, _CMP_LT_OQ);
     const __m256d never = _mm256_or_pd(_mm256_cmp_pd(speed2, zero, _CMP_EQ_OQ), inside);
-    const __m256d b = dot_avx2(dx, dy, dz, r.vx, r.vy, r.vz);
+    const __m256d b = dot(dx, dy, dz, r.vx, r.vy, r.vz);
     const __m256d c = _mm256_min_pd(_mm256_sub_pd(d2, radius2), zero);  // std::min(0.0, x): x < 0 ? x : 0
     const __m256d root = _mm256_sqrt_pd(_mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(speed2, c)));
     __m256d t = _mm256_blendv_pd(_mm256_div_pd(_mm256_sub_pd(root, b), speed2),
@@ -472,16 +469,13 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
   return o;
 }
 
-// The AVX-512 variant: 8 candidates per vector (a 64-byte record is one zmm register), the
-// operations of contact_times_body lane by lane, masked tails. AVX-512F only.
+// The AVX-512 variant: 8 candidates per vector (a 64-byte record is one zmm register),
+// contact_times in 8 lanes, masked tails. AVX-512F only.
 #define EDBD_HAVE_AVX512_VARIANT 1
 #define EDBD_AVX512 __attribute__((target("avx512f"), always_inline)) inline
-struct RecordLanes8 {
-  __m512d x, y, z, t, vx, vy, vz, a;
-};
 // The columns of eight records q[0..7]: 256-bit halves of records l and l + 2 side by side, then
 // the 4 x 4 transposes of both halves at once.
-EDBD_AVX512 void transpose8(const __m512d (&r)[4], __m512d& c0, __m512d& c1, __m512d& c2, __m512d& c3) {
+EDBD_AVX512 void transpose8(const __m512d (&r)[4], Lanes8& c0, Lanes8& c1, Lanes8& c2, Lanes8& c3) {
   // r[0] = q0 | q2, r[1] = q1 | q3, r[2] = q4 | q6, r[3] = q5 | q7 (four doubles of each)
   const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);  // x0 x1 z0 z1 x2 x3 z2 z3
   const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
@@ -491,72 +485,33 @@ EDBD_AVX512 void transpose8(const __m512d (&r)[4], __m512d& c0, __m512d& c1, __m
 EDBD_AVX512 __m512d halves(const double* a, const double* b) {
   return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(a)), _mm256_load_pd(b), 1);
 }
-EDBD_AVX512 RecordLanes8 record_lanes8(const Kinematics* const (&q)[8]) {
+EDBD_AVX512 RecordLanes<Lanes8> record_lanes(const Kinematics* const (&q)[8]) {
   constexpr int row[4][2] = {{0, 2}, {1, 3}, {4, 6}, {5, 7}};
   __m512d lo[4], hi[4];
   for (int m = 0; m < 4; ++m) {
     lo[m] = halves(&q[row[m][0]]->position.x(), &q[row[m][1]]->position.x());  // x, y, z, local time
     hi[m] = halves(&q[row[m][0]]->velocity.x(), &q[row[m][1]]->velocity.x());  // vx, vy, vz, radius
   }
-  RecordLanes8 r;
+  RecordLanes<Lanes8> r;
   transpose8(lo, r.x, r.y, r.z, r.t);
   transpose8(hi, r.vx, r.vy, r.vz, r.a);
   return r;
 }
-EDBD_AVX512 RecordLanes8 probe_lanes8(const ContactProbe& p) {
-  return {_mm512_set1_pd(p.position.x()), _mm512_set1_pd(p.position.y()), _mm512_set1_pd(p.position.z()),
-          _mm512_set1_pd(p.now),          _mm512_set1_pd(p.velocity.x()), _mm512_set1_pd(p.velocity.y()),
-          _mm512_set1_pd(p.velocity.z()), _mm512_set1_pd(p.radius)};
-}
-// Candidates k .. k+7 (past the end, ids[0]) and their lanes.
+// Candidates k .. k+7 (past the end, ids[0]) and the mask of those before the end.
 EDBD_AVX512 __mmask8 block_records8(const Kinematics* kin, const uint32_t* ids, uint32_t count, uint32_t k,
                                     const Kinematics* (&q)[8]) {
-  for (uint32_t l = 0; l < 8; ++l) q[l] = kin + ids[k + l < count ? k + l : 0];
+  block_records(kin, ids, count, k, q);
   return static_cast<__mmask8>(count - k >= 8 ? 0xFF : (1u << (count - k)) - 1);
-}
-EDBD_AVX512 __m512d nearby_image8(__m512d d, __m512d edge, __m512d half, __m512d minus_half) {
-  d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, half, _CMP_GT_OQ), d, edge);
-  return _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, minus_half, _CMP_LT_OQ), d, edge);
-}
-EDBD_AVX512 __m512d dot8(__m512d a0, __m512d a1, __m512d a2, __m512d b0, __m512d b1, __m512d b2) {
-  return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a0, b0), _mm512_mul_pd(a1, b1)), _mm512_mul_pd(a2, b2));
-}
-// predict_collision's time of probes p and candidates q, lane by lane, as quadratic_block_avx2
-// and contact_times_avx2.
-template <bool all_at_now>
-EDBD_AVX512 __m512d contact_times8(RecordLanes8 q, const RecordLanes8& p, double box_edge) {
-  const __m512d edge = _mm512_set1_pd(box_edge), half = _mm512_set1_pd(0.5 * box_edge);
-  const __m512d minus_half = _mm512_set1_pd(-(0.5 * box_edge));
-  if constexpr (!all_at_now) {
-    const __m512d dt = _mm512_sub_pd(p.t, q.t);
-    q.x = _mm512_add_pd(q.x, _mm512_mul_pd(q.vx, dt));
-    q.y = _mm512_add_pd(q.y, _mm512_mul_pd(q.vy, dt));
-    q.z = _mm512_add_pd(q.z, _mm512_mul_pd(q.vz, dt));
-  }
-  const __m512d dx = nearby_image8(_mm512_sub_pd(p.x, q.x), edge, half, minus_half);
-  const __m512d dy = nearby_image8(_mm512_sub_pd(p.y, q.y), edge, half, minus_half);
-  const __m512d dz = nearby_image8(_mm512_sub_pd(p.z, q.z), edge, half, minus_half);
-  const __m512d ux = _mm512_sub_pd(p.vx, q.vx), uy = _mm512_sub_pd(p.vy, q.vy), uz = _mm512_sub_pd(p.vz, q.vz);
-  const __m512d sigma = _mm512_add_pd(p.a, q.a);
-  const __m512d b = dot8(dx, dy, dz, ux, uy, uz);
-  const __m512d c = _mm512_sub_pd(dot8(dx, dy, dz, dx, dy, dz), _mm512_mul_pd(sigma, sigma));
-  const __m512d disc = _mm512_sub_pd(_mm512_mul_pd(b, b), _mm512_mul_pd(dot8(ux, uy, uz, ux, uy, uz), c));
-  const __m512d zero = _mm512_setzero_pd(), inf = _mm512_set1_pd(infinity);
-  const __mmask8 negative = _mm512_cmp_pd_mask(disc, zero, _CMP_LT_OQ);
-  const __m512d root = _mm512_div_pd(c, _mm512_sub_pd(_mm512_sqrt_pd(_mm512_mask_mov_pd(disc, negative, zero)), b));
-  __m512d tk = _mm512_mask_mov_pd(root, negative, inf);
-  tk = _mm512_mask_mov_pd(tk, _mm512_cmp_pd_mask(c, zero, _CMP_LE_OQ), zero);
-  return _mm512_mask_mov_pd(tk, _mm512_cmp_pd_mask(b, zero, _CMP_GE_OQ), inf);
 }
 
 __attribute__((target("avx512f"))) void contact_times_at_now_avx512(const Kinematics* kin, const uint32_t* ids,
                                                                     uint32_t count, const ContactProbe& p,
                                                                     double* tau) {
-  const RecordLanes8 probe = probe_lanes8(p);
+  const RecordLanes<Lanes8> probe = probe_lanes<Lanes8>(p);
   for (uint32_t k = 0; k < count; k += 8) {
     const Kinematics* q[8];
     const __mmask8 valid = block_records8(kin, ids, count, k, q);
-    _mm512_mask_storeu_pd(tau + k, valid, contact_times8<true>(record_lanes8(q), probe, p.box_edge));
+    _mm512_mask_storeu_pd(tau + k, valid, contact_times<true>(record_lanes(q), probe, p.box_edge));
   }
 }
 
@@ -565,14 +520,14 @@ __attribute__((target("avx512f"))) void contact_times_at_now_avx512(const Kinema
 __attribute__((target("avx512f"))) EarliestContact earliest_contact_avx512(const Kinematics* kin, const uint32_t* ids,
                                                                            uint32_t count, const ContactProbe& p,
                                                                            double deadline) {
-  const RecordLanes8 probe = probe_lanes8(p);
+  const RecordLanes<Lanes8> probe = probe_lanes<Lanes8>(p);
   __m512d best = _mm512_set1_pd(deadline);
   __m512i index = _mm512_set1_epi64(count), lane = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
   const __m512i eight = _mm512_set1_epi64(8);
   for (uint32_t k = 0; k < count; k += 8, lane = _mm512_add_epi64(lane, eight)) {
     const Kinematics* q[8];
     const __mmask8 valid = block_records8(kin, ids, count, k, q);
-    const __m512d tk = contact_times8<false>(record_lanes8(q), probe, p.box_edge);
+    const __m512d tk = contact_times<false>(record_lanes(q), probe, p.box_edge);
     const __mmask8 earlier = _mm512_mask_cmp_pd_mask(valid, tk, best, _CMP_LT_OQ);
     best = _mm512_mask_mov_pd(best, earlier, tk);
     index = _mm512_mask_mov_epi64(index, earlier, lane);
@@ -590,7 +545,7 @@ __attribute__((target("avx512f"))) void pair_times_at_now_avx512(const Kinematic
     const Kinematics *p[8], *q[8];
     const __mmask8 valid = block_records8(kin, first, count, k, p);
     block_records8(kin, second, count, k, q);
-    _mm512_mask_storeu_pd(tau + k, valid, contact_times8<true>(record_lanes8(q), record_lanes8(p), box_edge));
+    _mm512_mask_storeu_pd(tau + k, valid, contact_times<true>(record_lanes(q), record_lanes(p), box_edge));
   }
 }
 #endif
