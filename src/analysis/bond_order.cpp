@@ -39,7 +39,7 @@ void for_each_pair_candidate(const std::vector<Vec3>& positions, const Box& box,
   CellList cells(box, cutoff, n);
   for (uint32_t i = 0; i < n; ++i) cells.insert(i, cells.cell_at(box.wrap(positions[i])));
   for (uint32_t i = 0; i < n; ++i)
-    cells.for_each_neighbour(cells.cell_of(i), [&](uint32_t j, const Vec3&) {
+    cells.for_each_neighbour(cells.cell_at(box.wrap(positions[i])), [&](uint32_t j, const Vec3&) {
       if (j > i) visit(i, j);
     });
 }

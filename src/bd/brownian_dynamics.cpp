@@ -146,8 +146,8 @@ void BrownianDynamics::prepare() {
                          [&](double a) { return a == state_.radius.front(); });
   cells_.reset();
   if (interacting_ && box_.edge >= 4.0 * list_radius_ && n >= 64) cells_.emplace(box_, list_radius_, n);
-  if (cells_)
-    for (uint32_t i = 0; i < n; ++i) cells_->insert(i, cells_->cell_at(state_.position[i]));
+  cell_.assign(cells_ ? n : 0, 0);
+  for (uint32_t i = 0; i < cell_.size(); ++i) cells_->insert(i, cell_[i] = cells_->cell_at(state_.position[i]));
   build_list();
   compute_forces();
   xi_.resize(n), next_xi_.resize(n), eta_.resize(rotation_ ? n : 0), next_eta_.resize(rotation_ ? n : 0);
@@ -177,10 +177,10 @@ void BrownianDynamics::build_list() {
   if (cells_) {
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t c = cells_->cell_at(state_.position[i]);
-      if (c != cells_->cell_of(i)) cells_->move(i, c);
+      if (c != cell_[i]) cells_->move(i, cell_[i], c), cell_[i] = c;
     }
     for (uint32_t i = 0; i < n; ++i) {
-      cells_->for_each_neighbour(cells_->cell_of(i), [&](uint32_t j, const Vec3&) { consider(i, j); });
+      cells_->for_each_neighbour(cell_[i], [&](uint32_t j, const Vec3&) { consider(i, j); });
       append(i);
     }
   } else {  // boxes too small for a cell list of this reach: all pairs

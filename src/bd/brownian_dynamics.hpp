@@ -143,6 +143,7 @@ class BrownianDynamics {
   std::vector<double> turn_;          // sqrt(2 D_r,i dt)
   bool uniform_ = false;              // all radii equal: one sigma for every pair
   std::optional<CellList> cells_;     // of the positions, kept between list builds
+  std::vector<uint32_t> cell_;        // cell of each particle in cells_ (of its position at the last build)
   std::vector<uint32_t> list_start_;  // half Verlet list: partners j > i of i, increasing
   std::vector<uint32_t> list_ids_;
   std::vector<Vec3> list_origin_;     // positions at the last build

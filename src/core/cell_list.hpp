@@ -1,8 +1,10 @@
 #pragma once
 // Cell list over the periodic box: cubic cells of side >= the largest search distance, so that
 // every pair closer than that sits in neighbouring cells. A singly linked list per cell, sorted by
-// particle id (cells hold a few particles, so removal finds the predecessor by a short walk); the
-// cell of a particle is state (never re-derived from a rounded position).
+// particle id (cells hold a few particles, so removal finds the predecessor by a short walk). The
+// list does not store a particle's cell: the caller names it on insertion and removal, and must name
+// the same cell both times (the engine derives it with cell_at from the exact list centre it keeps,
+// never from a rounded position; 4 bytes a particle less).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,12 +37,10 @@ class CellList {
     side_ = box.edge / n;
     head_.assign(static_cast<std::size_t>(n) * n * n, empty);
     next_.assign(n_particles, empty);
-    cell_.assign(n_particles, 0);
   }
 
   int per_side() const { return per_side_; }
   double side() const { return side_; }
-  uint32_t cell_of(uint32_t i) const { return cell_[i]; }
   std::array<int, 3> coords(uint32_t c) const {
     return {static_cast<int>(c % per_side_), static_cast<int>((c / per_side_) % per_side_),
             static_cast<int>(c / (per_side_ * per_side_))};
@@ -48,7 +48,7 @@ class CellList {
   uint32_t index(int x, int y, int z) const {
     return static_cast<uint32_t>((z * per_side_ + y) * per_side_ + x);
   }
-  // Cell containing a folded position (used only when a particle is first inserted).
+  // Cell containing a folded position.
   uint32_t cell_at(const Vec3& r) const {
     std::array<int, 3> c{};
     for (int k = 0; k < 3; ++k) {
@@ -62,20 +62,20 @@ class CellList {
   // Keeps each cell's list sorted by particle id, so that iteration order depends only on the
   // set of particles in a cell, never on history (restarts reproduce it exactly).
   void insert(uint32_t i, uint32_t c) {
-    cell_[i] = c;
     const auto id = static_cast<int32_t>(i);
     int32_t before = empty, after = head_[c];
     while (after != empty && after < id) before = after, after = next_[after];
     next_[i] = after;
     (before != empty ? next_[before] : head_[c]) = id;
   }
-  void remove(uint32_t i) {
+  // i must be in cell c.
+  void remove(uint32_t i, uint32_t c) {
     const auto id = static_cast<int32_t>(i);
-    int32_t* link = &head_[cell_[i]];
+    int32_t* link = &head_[c];
     while (*link != id) link = &next_[*link];
     *link = next_[i];
   }
-  void move(uint32_t i, uint32_t c) { remove(i), insert(i, c); }
+  void move(uint32_t i, uint32_t from, uint32_t to) { remove(i, from), insert(i, to); }
 
   // Calls f(j, shift) for every particle j in the 27 cells around cell c; shift is the periodic
   // image offset to add to j's folded position to place it next to cell c.
@@ -105,8 +105,7 @@ class CellList {
   int32_t next(int32_t j) const { return next_[j]; }
 
   std::size_t memory_bytes() const {
-    return head_.capacity() * sizeof(int32_t) + next_.capacity() * sizeof(int32_t) +
-           cell_.capacity() * sizeof(uint32_t);
+    return head_.capacity() * sizeof(int32_t) + next_.capacity() * sizeof(int32_t);
   }
 
  private:
@@ -126,7 +125,6 @@ class CellList {
   double side_ = 0.0;
   std::vector<int32_t> head_;   // first particle of each cell
   std::vector<int32_t> next_;   // next particle in the same cell
-  std::vector<uint32_t> cell_;  // cell of each particle
 };
 
 }  // namespace edbd

@@ -162,7 +162,7 @@ class GrowingSpheres {
   void for_each_within_reach(uint32_t i, Accept accept, F&& f) const {
     const Vec3 ci = list_centre_[i];
     const double ai = kin_[i].radius;
-    cells_.for_each_neighbour_cell(cells_.cell_of(i), [&](int32_t first, const Vec3& shift) {
+    cells_.for_each_neighbour_cell(cells_.cell_at(ci), [&](int32_t first, const Vec3& shift) {
       for (int32_t j = first; j != CellList::empty; j = cells_.next(j)) {
         const Vec3 d = ci - (list_centre_[j] + shift);
         const double reach = (ai + kin_[j].radius) * list_scale_ + skin_;
@@ -172,9 +172,10 @@ class GrowingSpheres {
   }
 
   void rebuild_list(uint32_t i) {
+    const uint32_t from = cells_.cell_at(list_centre_[i]);  // the cell it was inserted into
     fold_and_centre(i);
     neighbours_.unlink_all(i);
-    cells_.move(i, cells_.cell_at(list_centre_[i]));
+    cells_.move(i, from, cells_.cell_at(list_centre_[i]));
     for_each_within_reach(i, [i](uint32_t j) { return j != i; }, [&](uint32_t j) { neighbours_.link(i, j); });
   }
 
@@ -345,7 +346,7 @@ double min_separation_ratio(const ParticleState& s, const Box& box) {
   for (uint32_t i = 0; i < s.size(); ++i) cells.insert(i, cells.cell_at(s.position[i]));
   double ratio = infinity;
   for (uint32_t i = 0; i < s.size(); ++i)
-    cells.for_each_neighbour(cells.cell_of(i), [&](uint32_t j, const Vec3&) {
+    cells.for_each_neighbour(cells.cell_at(s.position[i]), [&](uint32_t j, const Vec3&) {
       if (j <= i) return;
       ratio = std::min(ratio, box.minimum_image(s.position[i] - s.position[j]).norm() / (s.radius[i] + s.radius[j]));
     });

@@ -74,7 +74,7 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
   for (uint32_t i = 0; i < n; ++i) {
     kin_[i].position = box_.wrap(kin_[i].position);
     list_centre_[i] = {kin_[i].position, kin_[i].radius};
-    cells_.insert(i, cells_.cell_at(list_centre_[i].centre));
+    cells_.insert(i, centre_cell(i));
   }
   check_no_overlaps();
   build_all_lists();
@@ -201,7 +201,7 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
     if (!(kin_[i].local_time <= now_)) bad("a particle's local time lies after the current time");
     list_centre_[i] = {e.list_centre[i], kin_[i].radius};
     if (!(box_.wrap(list_centre_[i].centre) == list_centre_[i].centre)) bad("list centre outside the box");
-    cells_.insert(i, cells_.cell_at(list_centre_[i].centre));
+    cells_.insert(i, centre_cell(i));
     if (offset + e.neighbour_count[i] > e.neighbour_ids.size()) bad("neighbour lists truncated");
     for (uint32_t k = 0; k < e.neighbour_count[i]; ++k) {
       const uint32_t j = e.neighbour_ids[offset++];
@@ -227,7 +227,7 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
 
 void Simulation::check_no_overlaps() const {
   for (uint32_t i = 0; i < size(); ++i)
-    cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3&) {
+    cells_.for_each_neighbour(centre_cell(i), [&](uint32_t j, const Vec3&) {
       if (j <= i) return;
       const Vec3 dr = separation(i, j);
       const double sigma = kin_[i].radius + kin_[j].radius;
@@ -290,7 +290,7 @@ void Simulation::for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) 
   const Vec3 ci = list_centre_[i].centre;
   const double ai = list_centre_[i].radius;
   uint32_t m = 0;
-  cells_.for_each_neighbour_cell(cells_.cell_of(i), [&](int32_t first, const Vec3& shift) {
+  cells_.for_each_neighbour_cell(centre_cell(i), [&](int32_t first, const Vec3& shift) {
     for (int32_t j = first; j != CellList::empty; j = cells_.next(j)) {
       const Vec3& cj = list_centre_[j].centre;
       const double dx = ci.x() - (cj.x() + shift.x()), dy = ci.y() - (cj.y() + shift.y()),
@@ -318,10 +318,10 @@ void Simulation::rebuild_list(uint32_t i) {
     if (r[k] < 0.0) r[k] += box_.edge, image_.cross(i, k, -1);
     if (r[k] >= box_.edge) r[k] = 0.0, image_.cross(i, k, +1);  // -ulp + L rounded up to L
   }
+  cells_.move(i, centre_cell(i), cells_.cell_at(r));
   list_centre_[i].centre = r;
   neighbours_.unlink_all(i);
   gap_.mark_relisted(i);
-  cells_.move(i, cells_.cell_at(r));
   for_each_centre_within_reach(i, [i](uint32_t j) { return j != i; }, [&](uint32_t j) {
     __builtin_prefetch(&kin_[j]);  // for predict(i), next
     neighbours_.link(i, j);
@@ -712,7 +712,7 @@ Vec3 Simulation::total_momentum() const {
 double Simulation::min_separation_ratio() const {
   double ratio = infinity;
   for (uint32_t i = 0; i < size(); ++i) {
-      cells_.for_each_neighbour(cells_.cell_of(i), [&](uint32_t j, const Vec3&) {
+      cells_.for_each_neighbour(centre_cell(i), [&](uint32_t j, const Vec3&) {
       if (j <= i) return;
       ratio = std::min(ratio, separation(i, j).norm() / (kin_[i].radius + kin_[j].radius));
     });

@@ -154,6 +154,8 @@ class Simulation {
   bool execute_next_event_before(double t_limit);     // false when no event before t_limit
   void execute_collision(uint32_t i, uint32_t j);
   void rebuild_list(uint32_t i);                      // centre of i to its position, new list
+  // The cell of i's list centre (cell_list.hpp: a particle's cell is not stored).
+  uint32_t centre_cell(uint32_t i) const { return cells_.cell_at(list_centre_[i].centre); }
   // Calls f(j) for every accepted j whose list centre is within reach of i's (list criterion).
   template <class Accept, class F>
   void for_each_centre_within_reach(uint32_t i, Accept accept, F&& f);
