@@ -440,10 +440,8 @@ __attribute__((target("avx2"))) RedrawOutcome redraw_records_avx2(const RedrawPa
       }
     }
     // list_exit_time of d = position - centre
-    const __m256d rows[4] = {_mm256_load_pd(&p.centre[i].centre.x()), _mm256_load_pd(&p.centre[i + 1].centre.x()),
-                             _mm256_load_pd(&p.centre[i + 2].centre.x()), _mm256_load_pd(&p.centre[i + 3].centre.x())};
-    __m256d cx, cy, cz, radius;
-    transpose_avx2(rows, cx, cy, cz, radius);
+    __m256d cx, cy, cz;
+    vec3_lanes(&p.centre[i].centre, cx, cy, cz);
     const __m256d dx = _mm256_sub_pd(r.x, cx), dy = _mm256_sub_pd(r.y, cy), dz = _mm256_sub_pd(r.z, cz);
     const __m256d d2 = dot_avx2(dx, dy, dz, dx, dy, dz);
     const __m256d inside = _mm256_cmp_pd(

@@ -179,12 +179,12 @@ using PairTimesKernel = void (*)(const Kinematics* kin, const uint32_t* first, c
 // every particle passes within_gap_budget with its new record, displacement |nearby_image(X_i -
 // R_i)|^2 and extent max |component| of X_i and R_i; latest = max(0, max_i exit_time[i]). 4
 // particles per AVX2 vector, each lane with the scalar operations in their order.
-// A near-neighbour list centre with its particle's radius: all the list criterion reads of a
-// candidate, in one half cache line (not the centre apart and the radius in the hot record).
-struct alignas(32) ListCentre {
+// A near-neighbour list centre alone, 24 bytes: the list criterion's radii are one shared value
+// where all are equal (Simulation::radius_), 8 bytes a particle less than a copy beside each centre.
+struct ListCentre {
   Vec3 centre;
-  double radius;
 };
+static_assert(sizeof(ListCentre) == sizeof(Vec3), "an array of centres is one of 3-vectors");
 
 struct RedrawParticles {
   const Kinematics* kin;

@@ -73,7 +73,7 @@ Simulation::Simulation(ParticleState particles, Box box, SimulationOptions optio
   list_centre_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     kin_[i].position = box_.wrap(kin_[i].position);
-    list_centre_[i] = {kin_[i].position, kin_[i].radius};
+    list_centre_[i] = {kin_[i].position};
     cells_.insert(i, centre_cell(i));
   }
   check_no_overlaps();
@@ -110,6 +110,7 @@ void Simulation::take_particles(ParticleState&& s) {
   const std::size_t n = s.size();
   kin_.resize(n);
   for (std::size_t i = 0; i < n; ++i) kin_[i] = {s.position[i], s.local_time[i], s.velocity[i], s.radius[i]};
+  radius_ = ParticleProperty(std::move(s.radius));
   image_ = ImageCounters(s.image);
   mass_ = ParticleProperty(std::move(s.mass));
   inertia_ = ParticleProperty(std::move(s.inertia));
@@ -199,7 +200,7 @@ Simulation::Simulation(ResumeTag, EngineState e, SimulationOptions options)
   std::size_t offset = 0;
   for (uint32_t i = 0; i < n; ++i) {
     if (!(kin_[i].local_time <= now_)) bad("a particle's local time lies after the current time");
-    list_centre_[i] = {e.list_centre[i], kin_[i].radius};
+    list_centre_[i] = {e.list_centre[i]};
     if (!(box_.wrap(list_centre_[i].centre) == list_centre_[i].centre)) bad("list centre outside the box");
     cells_.insert(i, centre_cell(i));
     if (offset + e.neighbour_count[i] > e.neighbour_ids.size()) bad("neighbour lists truncated");
@@ -288,14 +289,14 @@ void Simulation::for_each_centre_within_reach(uint32_t i, Accept accept, F&& f) 
   // cells around c_i's cell, in the cell list's order; the accepted ids are collected without a
   // branch on the outcome (it is random: a branch would mispredict), then handed to f in order.
   const Vec3 ci = list_centre_[i].centre;
-  const double ai = list_centre_[i].radius;
+  const double ai = radius_[i];
   uint32_t m = 0;
   cells_.for_each_neighbour_cell(centre_cell(i), [&](int32_t first, const Vec3& shift) {
     for (int32_t j = first; j != CellList::empty; j = cells_.next(j)) {
       const Vec3& cj = list_centre_[j].centre;
       const double dx = ci.x() - (cj.x() + shift.x()), dy = ci.y() - (cj.y() + shift.y()),
                    dz = ci.z() - (cj.z() + shift.z());
-      const double reach = (ai + list_centre_[j].radius) + skin_;
+      const double reach = (ai + radius_[j]) + skin_;
       if (m == within_reach_.size()) within_reach_.resize(2 * std::size_t{m} + 64);
       within_reach_[m] = static_cast<uint32_t>(j);
       m += static_cast<uint32_t>(((dx * dx + dy * dy) + dz * dz < reach * reach) & accept(static_cast<uint32_t>(j)));
@@ -724,7 +725,7 @@ std::size_t Simulation::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(redraw_normals_) + bytes(kin_) + image_.memory_bytes() + mass_.memory_bytes() + inertia_.memory_bytes() +
          bytes(bath_inertia_) + bytes(spin_) +
-         bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) + bytes(within_reach_) +
+         bytes(orientation_) + cells_.memory_bytes() + bytes(list_centre_) + radius_.memory_bytes() + bytes(within_reach_) +
          neighbours_.memory_bytes() + bytes(event_time_) + bytes(event_partner_) +
          bytes(partner_count_) + bytes(collision_count_) + bytes(last_collision_) +
          bytes(spin_epoch_) + bytes(near_) + gap_.memory_bytes() + calendar_.memory_bytes() + sizeof(*this);

@@ -184,7 +184,9 @@ class Simulation {
   SimulationOptions options_;
   double skin_;                               // in length units
   CellList cells_;                            // cells of the list centres
-  std::vector<ListCentre> list_centre_;       // with the radius (contact_kernel.hpp)
+  std::vector<ListCentre> list_centre_;       // (contact_kernel.hpp)
+  ParticleProperty radius_;                   // the list criterion's radii, one value where all are equal
+                                              // (as in kin_: its candidates' records are not read)
   std::vector<uint32_t> within_reach_;        // scratch of for_each_centre_within_reach
   NeighbourLists neighbours_;
   std::vector<double> event_time_;
