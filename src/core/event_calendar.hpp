@@ -13,7 +13,9 @@
 // w and M only affect speed, never the order: they are re-chosen from the key distribution at
 // every rebuild() and when the calendar runs badly. Memory is fixed at rebuild (2 ints per
 // particle and one per bucket) but for the heap, which grows to the largest current bucket seen
-// (a few events; reserving room for all N cost 4 bytes a particle).
+// (a few events; reserving room for all N cost 4 bytes a particle). The misses of a large
+// calendar (a bucket's chain, a random list head) are prefetched: the next bucket's keys when a
+// bucket is entered, and a slot before filing into it (prefetch(), withdraw()/file()).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -39,15 +41,37 @@ class EventCalendar {
 
   // The key of particle i changed (or i was just executed): file it anew.
   void update(uint32_t i) {
-    remove(i);
+    withdraw(i);
+    file(i);
+  }
+  // update(i) in two steps, for keys of several particles changing at once: each is withdrawn
+  // before its key changes (the heap compares the keys it holds), and filed again after.
+  void withdraw(uint32_t i) { remove(i); }
+  void file(uint32_t i) {
     insert(i);
     if (++updates_ >= retune_interval()) retune();
   }
 
+  // Starts loading what update(i) reads (i's links and, for its present key, the head of its
+  // bucket's list; between withdraw(i) and file(i), what file(i) reads), so that these cache misses overlap other work; no effect on the order.
+  void prefetch(uint32_t i) const {
+    __builtin_prefetch(&link_[i], 1);
+    const double t = (*times_)[i];
+    if (!(t < infinite)) return;
+    const int64_t k = bucket(t);
+    if (k > current_ && k < current_ + ring_size()) __builtin_prefetch(&head_[static_cast<uint64_t>(k) & mask_], 1);
+  }
+
   // Particle with the smallest (time, id) among the finite keys; none if there is none.
   uint32_t top() {
+    return top([](uint32_t) {});
+  }
+  // As top(), and calls upcoming(k) for the events k of the next bucket whenever it enters a
+  // bucket (a hint for prefetching their data: these events may still change).
+  template <class Upcoming>
+  uint32_t top(Upcoming&& upcoming) {
     while (heap_.empty())
-      if (!advance()) return none;
+      if (!advance(upcoming)) return none;
     return heap_[0];
   }
 
@@ -159,7 +183,8 @@ class EventCalendar {
   }
 
   // Moves to the next non-empty bucket and files its events in the heap; false if none is left.
-  bool advance() {
+  template <class Upcoming>
+  bool advance(Upcoming& upcoming) {
     for (;;) {
       if (ring_count_ == 0) {
         if (overflow_count_ == 0) return false;
@@ -176,7 +201,18 @@ class EventCalendar {
         i = n;
       }
       head_[slot] = end_of_list;
+      prefetch_bucket(current_ + 1, upcoming);
       if (!heap_.empty()) return true;
+    }
+  }
+
+  // Starts loading the keys of bucket k's events, which the next advance() reads one after the
+  // other (a chain of dependent misses otherwise), and hands them to upcoming.
+  template <class Upcoming>
+  void prefetch_bucket(int64_t k, Upcoming& upcoming) const {
+    for (int32_t i = head_[static_cast<uint64_t>(k) & mask_]; i != end_of_list; i = link_[i].next) {
+      __builtin_prefetch(&(*times_)[i]);
+      upcoming(static_cast<uint32_t>(i));
     }
   }
 

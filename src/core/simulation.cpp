@@ -516,14 +516,23 @@ void Simulation::execute_collision(uint32_t i, uint32_t j) {
   ++counters_.collisions;
   ++collision_count_[i];
   ++collision_count_[j];
+  // Both are re-predicted before either is filed again: the misses of filing i overlap predict(j).
+  calendar_.withdraw(i);
+  calendar_.withdraw(j);
   predict(i);
-  calendar_.update(i);
+  calendar_.prefetch(i);
   predict(j);
-  calendar_.update(j);
+  calendar_.prefetch(j);
+  calendar_.file(i);
+  calendar_.file(j);
 }
 
 bool Simulation::execute_next_event_before(double t_limit) {
-  const uint32_t i = calendar_.top();
+  // What the staleness test reads, started a bucket ahead (random misses otherwise).
+  const uint32_t i = calendar_.top([this](uint32_t k) {
+    __builtin_prefetch(&event_partner_[k]);
+    __builtin_prefetch(&partner_count_[k]);
+  });
   if (i == EventCalendar::none) return false;
   const double t = event_time_[i];
   if (!(t < t_limit)) return false;
@@ -534,6 +543,7 @@ bool Simulation::execute_next_event_before(double t_limit) {
   if (partner < n) {
     neighbours_.prefetch(partner);
     __builtin_prefetch(&kin_[partner]);
+    calendar_.prefetch(partner);
     if (collision_count_[partner] == partner_count_[i]) {
       execute_collision(i, partner);
       return true;

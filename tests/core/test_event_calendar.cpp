@@ -21,6 +21,14 @@ using Reference = std::set<std::pair<double, uint32_t>>;
 
 uint32_t reference_top(const Reference& r) { return r.empty() ? EventCalendar::none : r.begin()->second; }
 
+// The finite keys in (time, id) order.
+Reference ordered(const std::vector<double>& times) {
+  Reference r;
+  for (uint32_t i = 0; i < times.size(); ++i)
+    if (times[i] < infinity) r.insert({times[i], i});
+  return r;
+}
+
 // Keys like the engine's (mostly a little after the present minimum, some exact ties with it,
 // some infinite) or arbitrary (tiny, huge, negative), depending on `wild`.
 double next_key(RandomStream& rng, double now, bool wild) {
@@ -42,9 +50,7 @@ void stress(uint32_t n, int operations, int check_every, bool wild, uint64_t see
   for (auto& t : times) t = next_key(rng, 0.0, wild);
   EventCalendar calendar(&times);
   calendar.rebuild();
-  Reference reference;
-  for (uint32_t i = 0; i < n; ++i)
-    if (times[i] < infinity) reference.insert({times[i], i});
+  Reference reference = ordered(times);
   REQUIRE(calendar.valid());
   const std::size_t memory = calendar.memory_bytes();
   int mismatches = 0, invalid = 0;
@@ -108,4 +114,37 @@ TEST_CASE("event calendar: infinite keys are not filed, ties go to the smaller i
   CHECK(calendar.top() == 30);
   CHECK(calendar.size() == 1);
   CHECK(calendar.valid());
+}
+
+TEST_CASE("event calendar: keys of a pair changed at once, withdrawn before and filed after", "[event calendar]") {
+  // As the engine files a collision's two partners: both withdrawn, both keys changed, both filed
+  // (the heap of the current bucket must never compare a changed key it still holds).
+  const uint32_t n = 400;
+  RandomStream rng(8, make_stream_id(RandomPurpose::general, 12), n);
+  std::vector<double> times(n);
+  for (auto& t : times) t = next_key(rng, 0.0, false);
+  EventCalendar calendar(&times);
+  calendar.rebuild();
+  Reference reference = ordered(times);
+  int mismatches = 0, invalid = 0;
+  for (int op = 0; op < 100000; ++op) {
+    const uint32_t top = calendar.top();
+    if (top != reference_top(reference)) ++mismatches;
+    const double now = top == EventCalendar::none ? 0.0 : times[top];
+    const uint32_t i = top == EventCalendar::none ? 0 : top;
+    const uint32_t j = (i + 1 + static_cast<uint32_t>((n - 1) * rng.uniform()) % (n - 1)) % n;
+    calendar.prefetch(j);
+    calendar.withdraw(i), calendar.withdraw(j);
+    for (uint32_t k : {i, j}) {
+      reference.erase({times[k], k});
+      times[k] = next_key(rng, now, false);
+      if (times[k] < infinity) reference.insert({times[k], k});
+      calendar.prefetch(k);
+    }
+    calendar.file(i), calendar.file(j);
+    if (op % 5 == 0 && !calendar.valid()) ++invalid;
+  }
+  CHECK(mismatches == 0);
+  CHECK(invalid == 0);
+  CHECK(calendar.size() == reference.size());
 }
