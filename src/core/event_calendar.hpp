@@ -46,10 +46,12 @@ class EventCalendar {
   }
   // update(i) in two steps, for keys of several particles changing at once: each is withdrawn
   // before its key changes (the heap compares the keys it holds), and filed again after.
-  void withdraw(uint32_t i) { remove(i); }
+  // A re-tune re-reads every key, so it waits until nothing is withdrawn.
+  void withdraw(uint32_t i) { remove(i), ++withdrawn_; }
   void file(uint32_t i) {
     insert(i);
-    if (++updates_ >= retune_interval()) retune();
+    --withdrawn_;
+    if (++updates_ >= retune_interval() && withdrawn_ == 0) retune();
   }
 
   // Starts loading what update(i) reads (i's links and, for its present key, the head of its
@@ -334,6 +336,7 @@ class EventCalendar {
   int64_t overflow_min_ = max_bucket; // no overflow event has a smaller bucket
   std::size_t ring_count_ = 0, overflow_count_ = 0;
   uint64_t updates_ = 0, advances_ = 0;  // for retune()
+  uint32_t withdrawn_ = 0;               // withdrawn and not yet filed again
 };
 
 }  // namespace edbd

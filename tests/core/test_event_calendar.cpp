@@ -116,35 +116,51 @@ TEST_CASE("event calendar: infinite keys are not filed, ties go to the smaller i
   CHECK(calendar.valid());
 }
 
-TEST_CASE("event calendar: keys of a pair changed at once, withdrawn before and filed after", "[event calendar]") {
-  // As the engine files a collision's two partners: both withdrawn, both keys changed, both filed
-  // (the heap of the current bucket must never compare a changed key it still holds).
+namespace {
+
+// As the engine files a collision's two partners: both withdrawn, both keys changed, both filed
+// (the heap of the current bucket must never compare a changed key it still holds, and a re-tune,
+// which re-reads every key, must not file a withdrawn one). A third of the events are single (list
+// exits: re-tunes fall between a pair's filings). With cooling > 1 the time between events grows
+// by that factor every 2000 operations, as in a cooling system: the calendar re-tunes.
+void pair_stress(double cooling, uint64_t seed) {
   const uint32_t n = 400;
-  RandomStream rng(8, make_stream_id(RandomPurpose::general, 12), n);
+  RandomStream rng(seed, make_stream_id(RandomPurpose::general, 12), n);
   std::vector<double> times(n);
   for (auto& t : times) t = next_key(rng, 0.0, false);
   EventCalendar calendar(&times);
   calendar.rebuild();
   Reference reference = ordered(times);
   int mismatches = 0, invalid = 0;
+  double spread = 1.0;
   for (int op = 0; op < 100000; ++op) {
+    if (op % 2000 == 1999) spread *= cooling;
     const uint32_t top = calendar.top();
     if (top != reference_top(reference)) ++mismatches;
     const double now = top == EventCalendar::none ? 0.0 : times[top];
     const uint32_t i = top == EventCalendar::none ? 0 : top;
     const uint32_t j = (i + 1 + static_cast<uint32_t>((n - 1) * rng.uniform()) % (n - 1)) % n;
+    const bool pair = rng.uniform() >= 1.0 / 3.0;
+    const std::vector<uint32_t> changed = pair ? std::vector<uint32_t>{i, j} : std::vector<uint32_t>{i};
     calendar.prefetch(j);
-    calendar.withdraw(i), calendar.withdraw(j);
-    for (uint32_t k : {i, j}) {
+    for (uint32_t k : changed) calendar.withdraw(k);
+    for (uint32_t k : changed) {
       reference.erase({times[k], k});
-      times[k] = next_key(rng, now, false);
+      times[k] = now + spread * next_key(rng, 0.0, false);
       if (times[k] < infinity) reference.insert({times[k], k});
       calendar.prefetch(k);
     }
-    calendar.file(i), calendar.file(j);
+    for (uint32_t k : changed) calendar.file(k);
     if (op % 5 == 0 && !calendar.valid()) ++invalid;
   }
   CHECK(mismatches == 0);
   CHECK(invalid == 0);
   CHECK(calendar.size() == reference.size());
+}
+
+}  // namespace
+
+TEST_CASE("event calendar: keys of a pair changed at once, withdrawn before and filed after", "[event calendar]") {
+  SECTION("engine-like keys") { pair_stress(1.0, 8); }
+  SECTION("a cooling system (the calendar re-tunes)") { pair_stress(1000.0, 9); }
 }
