@@ -41,16 +41,27 @@ double next_key(RandomStream& rng, double now, bool wild) {
   return 200.0 * rng.uniform() - 100.0;
 }
 
+// n keys from next_key, a calendar over them (rebuilt) and their ordered reference.
+struct CalendarUnderTest {
+  std::vector<double> times;
+  EventCalendar calendar{&times};
+  Reference reference;
+  CalendarUnderTest(RandomStream& rng, uint32_t n, bool wild) : times(n) {
+    for (auto& t : times) t = next_key(rng, 0.0, wild);
+    calendar.rebuild();
+    reference = ordered(times);
+  }
+};
+
 // `operations` updates, mostly of the top (an executed event gets a later key) and partners;
 // the top is compared with the reference after each one, valid() every check_every operations;
 // a fraction `bulk` of the operations changes every key and rebuilds.
 void stress(uint32_t n, int operations, int check_every, bool wild, uint64_t seed, double bulk = 0.001) {
   RandomStream rng(seed, make_stream_id(RandomPurpose::general, 11), n);
-  std::vector<double> times(n);
-  for (auto& t : times) t = next_key(rng, 0.0, wild);
-  EventCalendar calendar(&times);
-  calendar.rebuild();
-  Reference reference = ordered(times);
+  CalendarUnderTest c(rng, n, wild);
+  std::vector<double>& times = c.times;
+  Reference& reference = c.reference;
+  EventCalendar& calendar = c.calendar;
   REQUIRE(calendar.valid());
   const std::size_t memory = calendar.memory_bytes();
   int mismatches = 0, invalid = 0;
@@ -126,11 +137,10 @@ namespace {
 void pair_stress(double cooling, uint64_t seed) {
   const uint32_t n = 400;
   RandomStream rng(seed, make_stream_id(RandomPurpose::general, 12), n);
-  std::vector<double> times(n);
-  for (auto& t : times) t = next_key(rng, 0.0, false);
-  EventCalendar calendar(&times);
-  calendar.rebuild();
-  Reference reference = ordered(times);
+  CalendarUnderTest c(rng, n, false);
+  std::vector<double>& times = c.times;
+  Reference& reference = c.reference;
+  EventCalendar& calendar = c.calendar;
   int mismatches = 0, invalid = 0;
   double spread = 1.0;
   for (int op = 0; op < 100000; ++op) {
