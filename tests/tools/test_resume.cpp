@@ -33,12 +33,13 @@ bool wait_for_checkpoint_after(Process& proc, const fs::path& ckpt, double after
 // --resume to completion. Checks after every kill that the final output does not exist yet and
 // that the checkpoint is a complete, readable state file.
 void kill_and_resume(const std::string& program, const fs::path& in, const fs::path& out, int kills,
-                     std::mt19937& rng, std::uniform_real_distribution<double>& delay, const fs::path& capture) {
+                     std::mt19937& rng, std::uniform_real_distribution<double>& delay, const fs::path& capture,
+                     const std::vector<std::string>& extra = {}) {
   const fs::path ckpt = checkpoint_of(out);
   double previous_checkpoint_time = -1.0;
   for (int k = 0; k < kills; ++k) {
     INFO("kill " << k + 1 << " of " << kills << " of " << program);
-    std::vector<std::string> args = stage_args(in, out);
+    std::vector<std::string> args = cat(stage_args(in, out), extra);
     if (k > 0) args.push_back("--resume");
     Process proc(program, args, capture);
     const double d = delay(rng);
@@ -61,7 +62,7 @@ void kill_and_resume(const std::string& program, const fs::path& in, const fs::p
     CHECK(c.time > previous_checkpoint_time);
     previous_checkpoint_time = c.time;
   }
-  std::vector<std::string> args = stage_args(in, out);
+  std::vector<std::string> args = cat(stage_args(in, out), extra);
   args.push_back("--resume");
   const Result r = run(program, args, capture);
   INFO("final resume: " << describe(r));
@@ -89,9 +90,12 @@ TEST_CASE("edbd-produce killed ten times and resumed gives the uninterrupted tra
     INFO(describe(r2));
     REQUIRE(r2.status == 0);
   }
-  // Uninterrupted reference.
+  // Uninterrupted reference, twice the fixture's production: each segment's fixed part (its first
+  // checkpoint comes 0.05 s after it starts, plus its start-up) does not shrink with a faster
+  // engine, and with the fixture's 2.3 s run ten segments sometimes reached the end under load.
+  const std::vector<std::string> longer = sets({"produce.duration=1000"});
   const fs::path ref_out = ref / "t.h5md";
-  const Result r = run(produce_program, stage_args(b, ref_out), work.path());
+  const Result r = run(produce_program, cat(stage_args(b, ref_out), longer), work.path());
   INFO(describe(r));
   REQUIRE(r.status == 0);
   INFO("uninterrupted run: " << r.seconds << " s");
@@ -99,15 +103,15 @@ TEST_CASE("edbd-produce killed ten times and resumed gives the uninterrupted tra
   CHECK(listing(ref) == std::set<std::string>{"t.h5md"});
 
   // Ten kills at fixed-seed pseudo-random moments after each segment's first checkpoint, resumed
-  // each time. The delays, in [0.02, 0.15] s for an uninterrupted run of ~3.3 s (Release, one idle
-  // core), scale with the measured run (shorter on faster machines, longer on a loaded one) so
-  // that all ten kills hit a running program (checked): ten segments advance the run by about
-  // 10 (0.05 + 0.085) s, well short of its end.
+  // each time. The delays, in [0.02, 0.15] s for an uninterrupted run of 3.3 s, scale with the
+  // measured run (shorter on faster machines, longer on a loaded one) so that all ten kills hit a
+  // running program (checked): ten segments advance the run by about 10 (0.05 + 0.085 scale) s
+  // plus start-ups, about half of it (the run took 4.5 s at two jobs a core).
   const double scale = std::clamp(r.seconds / 3.3, 0.3, 5.0);
   std::mt19937 rng(20240501u);
   std::uniform_real_distribution<double> delay(0.02 * scale, 0.15 * scale);
   const fs::path out = killed / "t.h5md";
-  kill_and_resume(produce_program, b, out, 10, rng, delay, work.path());
+  kill_and_resume(produce_program, b, out, 10, rng, delay, work.path(), longer);
   check_same_trajectory(ref_out, out);
   // A SIGKILL during a checkpoint write leaves '<out>.checkpoint.h5.tmp-<pid>' behind (nothing can
   // remove it in the killed process); the resumed run cleans up such stale temporaries, and the
