@@ -177,8 +177,9 @@ TEST_CASE("resuming (--resume) with another config or seed than the checkpoint i
   const fs::path a = dir / "a.h5", b = dir / "b.h5", t = dir / "t.h5md";
   REQUIRE(run(init_program, stage_args({}, a), work.path()).status == 0);
   REQUIRE(run(equilibrate_program, stage_args(a, b), work.path()).status == 0);
-  // A short run (duration 20 overrides 500), killed soon after its first checkpoint.
-  const auto args = cat(stage_args(b, t), sets({"produce.duration=20"}));
+  // A shorter run (duration 200 overrides 500; about 0.9 s on a quiet core: with 20 it sometimes
+  // ended before the kill), killed soon after its first checkpoint.
+  const auto args = cat(stage_args(b, t), sets({"produce.duration=200"}));
   {
     Process p(produce_program, args, work.path());
     REQUIRE(wait_for_file(p, checkpoint_of(t), 20.0));
@@ -189,15 +190,16 @@ TEST_CASE("resuming (--resume) with another config or seed than the checkpoint i
   const fs::path partial = t.string() + ".partial";
   REQUIRE(fs::exists(partial));
   // A kill leaves the run's lock file (no longer locked) and, during a checkpoint write, its
-  // temporary; every later run removes such leftovers of dead writers, so they are not part of
-  // the state to compare.
+  // temporary or writability probe; every later run removes such leftovers of dead writers, so
+  // they are not part of the state to compare.
   for (const auto& name : listing(dir))
-    if (name.find(".tmp-") != std::string::npos || name == "t.h5md.lock") fs::remove(dir / name);
+    if (name.find(".tmp-") != std::string::npos || name.find(".probe-") != std::string::npos || name == "t.h5md.lock")
+      fs::remove(dir / name);
   const auto before = listing(dir);
   const auto ckpt_bytes = read_text(checkpoint_of(t));
   const auto partial_bytes = read_text(partial);
   const std::vector<std::vector<std::string>> changes{
-      {"--seed", "54321"}, sets({"produce.duration=19"}), sets({"dynamics.friction=0.4"})};
+      {"--seed", "54321"}, sets({"produce.duration=199"}), sets({"dynamics.friction=0.4"})};
   for (const auto& change : changes) {
     INFO("--resume with " << change[0] << " " << change[1]);
     // The state of the killed run, restored for each attempt.
