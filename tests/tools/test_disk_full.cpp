@@ -98,7 +98,7 @@ TEST_CASE("a full disk: edbd-produce leaves nothing but a checkpoint that --resu
   const auto config = sets({"system.n_particles=500", "system.packing_fraction=0.3", "produce.duration=20",
                             "produce.observable_interval=0.1"});
   REQUIRE(run(init_program, cat(config, {"-q", "--output", in.string()}), work.path()).status == 0);
-  for (const std::string interval : {"0.01", "1e9"}) {  // frequent checkpoints, or none
+  for (const std::string interval : {"0.001", "1e9"}) {  // frequent checkpoints, or none
     INFO("run.checkpoint_interval_s = " << interval);
     const auto args = [&](const fs::path& output) {
       return cat(cat(config, sets({"run.checkpoint_interval_s=" + interval})),
@@ -119,7 +119,7 @@ TEST_CASE("a full disk: edbd-produce leaves nothing but a checkpoint that --resu
         continue;
       }
       CHECK(left == std::set<std::string>{"t.h5md.checkpoint.h5", "t.h5md.partial"});
-      CHECK(interval == std::string("0.01"));
+      CHECK(interval == std::string("0.001"));
       CHECK(r.err.find("--resume") != std::string::npos);
       // Room again: --resume continues to the uninterrupted trajectory.
       disk.resize("64m");
@@ -131,7 +131,7 @@ TEST_CASE("a full disk: edbd-produce leaves nothing but a checkpoint that --resu
       ++resumed;
     }
     CHECK(failed == static_cast<int>(sizes.size()));
-    if (interval == std::string("0.01")) CHECK(resumed >= 2);
+    if (interval == std::string("0.001")) CHECK(resumed >= 2);
     fs::remove(ref);
   }
 }
