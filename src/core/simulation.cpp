@@ -382,11 +382,12 @@ void Simulation::predict_all() {
   counters_.pair_checks += neighbours_.pairs();
   // The pairs (i, j > i) of the lists, or those of the second-level list that the pre-filter keeps
   // (it drops only pairs that cannot touch before `latest`), buffered, then their contacts before
-  // `latest` (about the horizon): the contacts of all pairs, bit for bit. Ties go to the pair
-  // first in list order (i ascending, then i's list), as if all were taken in that order.
+  // `latest` (about the horizon): the contacts of all pairs, bit for bit. Tied partners go in
+  // the order of i's own list, as predict(i) takes them (a list exit keeps a tie), whatever the
+  // order of the pairs here: every particle gets the event its own prediction would give.
   const auto take = [&](uint32_t i, uint32_t j, double t) {
     const uint32_t p = event_partner_[i];
-    if (t < event_time_[i] || (t == event_time_[i] && p < n && p != j && list_order(i, j) < list_order(i, p)))
+    if (t < event_time_[i] || (t == event_time_[i] && p < n && p != j && list_position(i, j) < list_position(i, p)))
       event_time_[i] = t, event_partner_[i] = j;
   };
   const ContactKernels& kernels = contact_kernels();
@@ -424,9 +425,8 @@ void Simulation::predict_all() {
   calendar_.rebuild();
 }
 
-std::pair<uint32_t, uint32_t> Simulation::list_order(uint32_t i, uint32_t j) const {
-  const uint32_t lo = std::min(i, j), hi = std::max(i, j);
-  return {lo, static_cast<uint32_t>(std::find(neighbours_.begin(lo), neighbours_.end(lo), hi) - neighbours_.begin(lo))};
+uint32_t Simulation::list_position(uint32_t i, uint32_t j) const {
+  return static_cast<uint32_t>(std::find(neighbours_.begin(i), neighbours_.end(i), j) - neighbours_.begin(i));
 }
 
 void Simulation::build_gap_list(double deadline) {

@@ -166,8 +166,8 @@ class Simulation {
   void predict_all();
   void build_gap_list(double deadline);               // from all listed pairs, at now_
   void relist_gap_pairs();                            // the pairs of relisted particles anew
-  // (first particle, position in its list) of the pair (i, j) in predict_all's order
-  std::pair<uint32_t, uint32_t> list_order(uint32_t i, uint32_t j) const;
+  // Position of j in i's list (predict_all's tie-break, the order predict(i) takes them in).
+  uint32_t list_position(uint32_t i, uint32_t j) const;
   void build_all_lists();
   void check_no_overlaps() const;
 
