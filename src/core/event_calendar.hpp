@@ -55,7 +55,8 @@ class EventCalendar {
   }
 
   // Starts loading what update(i) reads (i's links and, for its present key, the head of its
-  // bucket's list; between withdraw(i) and file(i), what file(i) reads), so that these cache misses overlap other work; no effect on the order.
+  // bucket's list; between withdraw(i) and file(i), what file(i) reads), so that these cache
+  // misses overlap other work; no effect on the order.
   void prefetch(uint32_t i) const {
     __builtin_prefetch(&link_[i], 1);
     const double t = (*times_)[i];
