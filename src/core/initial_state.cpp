@@ -70,6 +70,29 @@ Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed, double dis
   return box;
 }
 
+void sort_along_z_curve(ParticleState& s, const Box& box) {
+  const std::size_t n = s.size();
+  const double per_side = std::clamp(std::floor(box.edge / (2.0 * s.max_radius())), 1.0, double{1u << 21});
+  const double cell = box.edge / per_side;
+  const auto coordinate = [&](double x) { return static_cast<uint32_t>(std::min(per_side - 1.0, std::floor(x / cell))); };
+  std::vector<uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 r = box.wrap(s.position[i]);
+    key[i] = morton_code({coordinate(r[0]), coordinate(r[1]), coordinate(r[2])});
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  const auto renumber = [&](auto& values) {
+    auto sorted = values;
+    for (std::size_t k = 0; k < n; ++k) sorted[k] = values[order[k]];
+    values = std::move(sorted);
+  };
+  renumber(s.position), renumber(s.velocity), renumber(s.local_time), renumber(s.image), renumber(s.radius);
+  renumber(s.mass), renumber(s.inertia), renumber(s.spin), renumber(s.orientation);
+  static_assert(sizeof(ParticleState) == 9 * sizeof(std::vector<double>), "every array of ParticleState is renumbered");
+}
+
 Box place_randomly(ParticleState& s, double phi, uint64_t seed, uint64_t max_attempts) {
   const Box box = box_for_packing_fraction(sphere_volume(s), phi);
   const double contact = 2.0 * s.max_radius();

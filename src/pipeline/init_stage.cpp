@@ -40,6 +40,8 @@ io::StateFile initial_state(const cli::Invocation& invocation) {
       break;
     }
   }
+  // Random insertion numbers particles in random order in space (the lattice is in Z-curve order).
+  if (config.init.method != cli::InitMethod::fcc) sort_along_z_curve(particles, box);
   assign_random_orientations(particles, seed + 2);
   io::StateFile state;
   state.particles = std::move(particles);

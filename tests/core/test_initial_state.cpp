@@ -37,3 +37,51 @@ TEST_CASE("init: Maxwell-Boltzmann start has exactly T_tr = T_rot = kT", "[init]
     CHECK(e_rot / (1.5 * n * kT) == Approx(1.0).epsilon(1e-13));
   }
 }
+
+// sort_along_z_curve renumbers whole particles: the same particles (every array moved together), in
+// an order whose neighbours are close in id, and a second sort changes nothing (stable, sorted).
+TEST_CASE("init: sorting along a Z-curve renumbers whole particles and brings neighbours together", "[init]") {
+  const std::size_t n = 2000;
+  ParticleState s = ParticleState::uniform(n, 0.7, 2.3, 0.4);
+  for (std::size_t i = 0; i < n; i += 3) s.radius[i] = 0.9, s.mass[i] = 5.1, s.inertia[i] = 1.0 + i;
+  const Box box = place_randomly(s, 0.2, 7);
+  assign_maxwell_boltzmann(s, 1.0, 8);
+  assign_random_orientations(s, 9);
+  for (std::size_t i = 0; i < n; ++i) s.local_time[i] = 0.5 * i, s.image[i] = {int32_t(i), -int32_t(i), 3};
+  // Fraction of the pairs within 1.2 contact distances whose ids differ by less than 64.
+  const auto near_in_id = [&](const ParticleState& p) {
+    std::size_t pairs = 0, close = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (box.minimum_image(p.position[i] - p.position[j]).norm() < 1.2 * (p.radius[i] + p.radius[j]))
+          ++pairs, close += j - i < 64;
+    return static_cast<double>(close) / static_cast<double>(pairs);
+  };
+  const ParticleState before = s;
+  sort_along_z_curve(s, box);
+  REQUIRE(s.size() == n);
+  std::vector<bool> taken(n, false);
+  for (std::size_t k = 0; k < n; ++k) {  // each particle k is one of before, with all its data
+    std::size_t i = 0;
+    while (i < n && !(before.position[i] == s.position[k])) ++i;
+    REQUIRE(i < n);
+    CHECK_FALSE(taken[i]);
+    taken[i] = true;
+    CHECK(before.velocity[i] == s.velocity[k]);
+    CHECK(before.local_time[i] == s.local_time[k]);
+    CHECK(before.image[i] == s.image[k]);
+    CHECK(before.radius[i] == s.radius[k]);
+    CHECK(before.mass[i] == s.mass[k]);
+    CHECK(before.inertia[i] == s.inertia[k]);
+    CHECK(before.spin[i] == s.spin[k]);
+    CHECK(before.orientation[i].coeffs() == s.orientation[k].coeffs());
+  }
+  // Random insertion: about 2 * 64 / N = 6 % of the close pairs by chance; in Z-curve order most.
+  const double random_order = near_in_id(before), z_order = near_in_id(s);
+  INFO("close pairs within 64 ids: random insertion " << random_order << ", Z-curve " << z_order);
+  CHECK(random_order < 0.1);
+  CHECK(z_order > 0.5);
+  const ParticleState once = s;
+  sort_along_z_curve(s, box);
+  CHECK(s.position == once.position);
+}
