@@ -305,6 +305,7 @@ int analyse(const cli::Invocation& invocation, const std::vector<std::string>& t
   for (const std::string& path : trajectories) inputs.push_back({"--input", path});
   const io::OutputLock lock = claim_outputs(invocation, outputs, inputs);
   check_one_ensemble(invocation, trajectories);
+  check_analyse_memory(invocation, trajectories);  // before any frame is read
   const cli::Config& config = invocation.config;
   std::vector<SystemResult> systems;
   for (const std::string& path : trajectories) {

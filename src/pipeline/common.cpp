@@ -1,5 +1,7 @@
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include "cli/interrupt.hpp"
 #include "core/initial_state.hpp"
 #include "io/atomic_file.hpp"
+#include "io/h5md.hpp"
 #include "pipeline/dynamics_engines.hpp"
 #include "pipeline/stages.hpp"
 
@@ -45,6 +48,34 @@ struct MemoryUse {
 constexpr MemoryUse memory_use[] = {{"edbd-init", 200}, {"edbd-equilibrate", 950}, {"edbd-produce", 750}};
 constexpr double base_bytes = 64.0 * (1 << 20);
 
+// edbd-analyse, per trajectory (the systems of an ensemble are analysed one after the other, so
+// the largest counts): its frames are read one at a time; the time correlations keep a frame
+// (positions and axes) while later frames still pair with it, in the production schedule's exact
+// lags an origin frame until the end; the lag plan holds every (origin, later frame) pair while it
+// is built; the S(k) grids are allocated whole (analysis_fft_bytes). Measured (GNU time, max RSS,
+// phi = 0.3, produce.duration = 1, min_lag = 0.1, observable_interval = 0.1, 2026-12-24; MiB):
+//   N       origins  frames  fft_grid  structure_frames  max RSS
+//   1000    4        42      8         3                 21.3
+//   8000    4        42      8         3                 23.0
+//   32000   4        42      8         3                 32.1
+//   64000   4        42      8         3                 44.2
+//   8000    64       493     8         3                 48.6
+//   32000   16       131     8         3                 47.3
+//   32000   64       493     8         3                 124.2
+//   2000    256      1939    8         3                 49.0
+//   200     1000     6847    8         3                 212.6
+//   200     2000     13724   8         3                 790.8
+//   16000   4        122     64        50                34.7
+//   64000   4        122     64        50                59.3
+//   64000   16       449     64        50                76.5
+// Per particle 395 bytes (N = 32000 to 64000 at 4 origins, 192 of them the 4 kept frames) and 537
+// with 50 structure frames (g(r), S(k) and the Q6 of each frame: 13 complex q6m per particle):
+// 400 without the kept frames; per particle and kept origin frame 41 to 56 (48: a position and an
+// axis); per origin and frame 27.9 and 28.7 (1000 and 2000 origins at N = 200, less the base and
+// the kept frames). Rounded up:
+constexpr double analyse_bytes_per_particle = 400, analyse_bytes_per_kept_frame_particle = 64,
+                 analyse_bytes_per_origin_frame = 32;
+
 // The first number of a file such as /sys/fs/cgroup/memory.max ("max" or missing: 0).
 double number_in(const char* path) {
   std::ifstream in(path);
@@ -63,16 +94,40 @@ double available_bytes() {
   return 0.0;
 }
 
+// The memory a run may use and what sets it: the physical memory, or a lower limit (its name).
+struct MachineMemory {
+  double bytes = 0.0;  // 0 if unknown
+  std::string limit;   // "" for the physical memory
+};
+
+MachineMemory machine_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  MachineMemory m{pages > 0 && page > 0 ? double(pages) * double(page) : 0.0, ""};
+  const auto lower = [&](double limit, const char* name) {
+    if (limit > 0.0 && (m.bytes == 0.0 || limit < m.bytes)) m = {limit, name};
+  };
+  for (const char* limit : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"})
+    lower(number_in(limit), "the cgroup limit");  // a container's or a batch job's
+  // The address-space limit (ulimit -v, set by batch systems too): allocations beyond it fail.
+  struct rlimit as {};
+  if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY)
+    lower(static_cast<double>(as.rlim_cur), "the address-space limit, ulimit -v");
+  return m;
+}
+
 }  // namespace
 
-double machine_memory_bytes() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  double bytes = pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
-  for (const char* limit : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
-    const double l = number_in(limit);  // a container's limit, if below the machine's memory
-    if (l > 0.0 && (bytes == 0.0 || l < bytes)) bytes = l;
-  }
-  return bytes;
+double machine_memory_bytes() { return machine_memory().bytes; }
+
+void require_memory(const std::string& what, double need, const std::string& basis, const std::string& remedy) {
+  const MachineMemory have = machine_memory();
+  if (need == 0.0 || have.bytes == 0.0 || need <= have.bytes) return;
+  const double available = available_bytes();
+  std::string notes = have.limit;
+  if (available > 0.0) notes += (notes.empty() ? "" : "; ") + byte_text(available) + " available";
+  throw std::runtime_error(what + " needs about " + byte_text(need) + " of memory (" + basis +
+                           "), this machine has " + byte_text(have.bytes) +
+                           (notes.empty() ? std::string() : " (" + notes + ")") + ": " + remedy);
 }
 
 namespace {
@@ -91,15 +146,47 @@ double memory_needed_bytes(const std::string& program, uint64_t n_particles) {
 
 void check_memory(const cli::Invocation& invocation) {
   const uint64_t n = invocation.config.system.n_particles;
-  const double need = memory_needed_bytes(invocation.program, n), have = machine_memory_bytes();
-  if (need == 0.0 || have == 0.0 || need <= have) return;
-  const double per_particle = memory_use_of(invocation.program)->bytes_per_particle;
-  const double available = available_bytes();
-  throw std::runtime_error("system.n_particles = " + std::to_string(n) + " needs about " + byte_text(need) +
-                           " of memory (" + std::to_string(static_cast<int>(per_particle)) +
-                           " bytes per particle, as measured for " + invocation.program + "), this machine has " +
-                           byte_text(have) + (available > 0.0 ? " (" + byte_text(available) + " available)" : std::string()) +
-                           ": use fewer particles or a machine with more memory");
+  const MemoryUse* m = memory_use_of(invocation.program);
+  if (!m) return;
+  require_memory("system.n_particles = " + std::to_string(n), memory_needed_bytes(invocation.program, n),
+                 std::to_string(static_cast<int>(m->bytes_per_particle)) + " bytes per particle, as measured for " +
+                     invocation.program,
+                 "use fewer particles or a machine with more memory");
+}
+
+double analysis_fft_bytes(int fft_grid) {
+  const double m = fft_grid;  // two grids (interlaced): M^3 reals and M^2 (M/2 + 1) complex modes each
+  return 2.0 * (m * m * m * sizeof(double) + m * m * (fft_grid / 2 + 1) * 2.0 * sizeof(double));
+}
+
+double analyse_memory_needed_bytes(uint64_t n_particles, std::size_t frames, std::size_t origins, int fft_grid) {
+  const double n = static_cast<double>(n_particles), kept = static_cast<double>(std::min(frames, origins));
+  return base_bytes + n * (analyse_bytes_per_particle + analyse_bytes_per_kept_frame_particle * kept) +
+         analyse_bytes_per_origin_frame * static_cast<double>(origins) * static_cast<double>(frames) +
+         analysis_fft_bytes(fft_grid);
+}
+
+void check_analyse_memory(const cli::Invocation& invocation, const std::vector<std::string>& trajectories) {
+  const cli::Config& config = invocation.config;
+  const int grid = static_cast<int>(config.analyse.fft_grid);
+  const std::size_t origins = config.produce.n_origins;
+  double need = 0.0;
+  std::string largest;
+  for (const std::string& path : trajectories) {
+    const io::H5mdReader reader(path);
+    const double bytes = analyse_memory_needed_bytes(reader.size(), reader.frames(), origins, grid);
+    if (bytes > need)
+      need = bytes, largest = path + " (" + std::to_string(reader.size()) + " particles, " +
+                              std::to_string(reader.frames()) + " frames, " + std::to_string(origins) + " time origins)";
+  }
+  const auto count = [](double x) { return std::to_string(static_cast<int>(x)); };
+  require_memory(largest, need,
+                 count(analyse_bytes_per_particle) + " bytes per particle, " + count(analyse_bytes_per_kept_frame_particle) +
+                     " per particle and time origin, " + count(analyse_bytes_per_origin_frame) +
+                     " per time origin and frame, as measured for " + invocation.program + ", and " +
+                     byte_text(analysis_fft_bytes(grid)) + " for the S(k) grids of analyse.fft_grid = " +
+                     std::to_string(grid),
+                 "lower analyse.fft_grid or use a machine with more memory");
 }
 
 io::OutputLock claim_outputs(const cli::Invocation& invocation, const std::vector<io::NamedFile>& outputs,

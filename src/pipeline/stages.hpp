@@ -31,11 +31,27 @@ io::OutputLock claim_outputs(const cli::Invocation& invocation, const std::vecto
 // Memory (issue 11, item 9), before anything is allocated: the memory the invoked program needs for
 // system.n_particles (memory_needed_bytes: measured bytes per particle of edbd-init,
 // edbd-equilibrate and edbd-produce plus a base; 0 for other programs) against the machine's
-// (machine_memory_bytes: physical memory, or a lower cgroup limit). More than the machine has is a
-// run-time error naming both amounts.
+// (machine_memory_bytes: the smallest of the physical memory, a cgroup limit and the process's
+// address-space limit, RLIMIT_AS). More than the machine has is a run-time error naming both
+// amounts (require_memory).
 double memory_needed_bytes(const std::string& program, uint64_t n_particles);
 double machine_memory_bytes();
 void check_memory(const cli::Invocation& invocation);
+
+// The run-time error "<what> needs about <need> of memory (<basis>), this machine has <bytes>
+// (<limit that sets it>; <available> available): <remedy>" when need > machine_memory_bytes();
+// nothing when it fits or the machine's memory is unknown.
+void require_memory(const std::string& what, double need, const std::string& basis, const std::string& remedy);
+
+// edbd-analyse's need for one trajectory of N particles and its frames, of a production with
+// `origins` time origins, with the S(k) grid analyse.fft_grid (analysis_fft_bytes: its arrays):
+// measured bytes per particle, per particle and kept origin frame, and per origin and frame, plus
+// the base (common.cpp).
+double analysis_fft_bytes(int fft_grid);
+double analyse_memory_needed_bytes(uint64_t n_particles, std::size_t frames, std::size_t origins, int fft_grid);
+// edbd-analyse, before any frame is read: the largest need of the trajectories (analysed one after
+// the other) from their headers (N, frames) and the config (produce.n_origins, analyse.fft_grid).
+void check_analyse_memory(const cli::Invocation& invocation, const std::vector<std::string>& trajectories);
 
 // Stage 1: the initial configuration of the config (FCC, random insertion or compression),
 // Maxwell-Boltzmann velocities and random orientations, all from the init stage seed.

@@ -5,6 +5,7 @@
 
 #include <tuple>
 
+#include "io/h5md.hpp"
 #include "pipeline/stages.hpp"
 #include "tool_runner.hpp"
 
@@ -29,12 +30,22 @@ struct Fixture {
   }
 };
 
+// `program args` under an address-space limit (RLIMIT_AS, what `ulimit -v` sets) of `bytes`
+// (prlimit of util-linux); with 0 bytes `program args` as they are.
+Result run_limited(uint64_t bytes, const std::string& program, const std::vector<std::string>& args,
+                   const fs::path& capture_dir) {
+  if (bytes == 0) return run(program, args, capture_dir);
+  return run("/usr/bin/prlimit", cat({"--as=" + std::to_string(bytes), program}, args), capture_dir);
+}
+
 // Runs `program args --output out` twice: without an output file (none may appear) and over an
 // existing one (it must keep its bytes); each time exactly one error line with the program's
 // name, a non-zero exit (or exactly `status` if given), the message containing `needle`, and no
-// other file created or removed in the output's directory.
+// other file created or removed in the output's directory. Under an address-space limit of
+// `address_space_bytes` if not 0 (run_limited).
 void expect_failure(const Fixture& fx, const std::string& program, const std::vector<std::string>& args,
-                    const std::string& out_name, int status = 0, const std::string& needle = "") {
+                    const std::string& out_name, int status = 0, const std::string& needle = "",
+                    uint64_t address_space_bytes = 0) {
   const fs::path out = fx.dir / out_name;
   const std::string name = name_of(program);
   std::vector<std::string> full = args;
@@ -52,7 +63,7 @@ void expect_failure(const Fixture& fx, const std::string& program, const std::ve
       write_text(out, old_bytes);
     }
     const auto before = listing(fx.dir);
-    const Result r = run(program, full, fx.work.path());
+    const Result r = run_limited(address_space_bytes, program, full, fx.work.path());
     INFO("stderr: " << r.err);
     check_one_error_line(r, name);
     if (status != 0) CHECK(r.status == status);
@@ -330,6 +341,85 @@ TEST_CASE("bad input: more particles than the machine's memory holds says how mu
       CHECK(r.err.find("this machine has ") != std::string::npos);
     }
   }
+}
+
+TEST_CASE("bad input: more particles than the address-space limit (ulimit -v) allows says so", "[tools][errors][memory]") {
+  // 4 million particles need at least 800 MB in every stage; 512 MiB of address space start each.
+  Fixture fx;
+  const uint64_t limit = uint64_t{512} << 20;
+  for (const auto& [program, extra] :
+       std::vector<std::pair<std::string, std::vector<std::string>>>{{init_program, {}},
+                                                                     {equilibrate_program, input(fx.good)},
+                                                                     {produce_program, input(fx.good)}}) {
+    const auto args = with({"system.n_particles=4000000", "init.method=random"}, extra);
+    expect_failure(fx, program, args, "out.h5", 1, "system.n_particles = 4000000 needs about ", limit);
+    const Result r = run_limited(limit, program, cat(args, {"--output", (fx.dir / "o").string()}), fx.work.path());
+    CHECK(r.err.find("this machine has 512.0 MiB (the address-space limit, ulimit -v") != std::string::npos);
+  }
+}
+
+TEST_CASE("bad input: an analysis needing more memory than the machine allows says how much, before reading frames",
+          "[tools][errors][memory][analyse]") {
+  Fixture fx;
+  const fs::path trajectory = fx.work / "t.h5md";
+  const auto config = with({"produce.duration=1", "produce.observable_interval=0.5"});
+  REQUIRE(run(produce_program, cat(config, {"-q", "--input", fx.good.string(), "--output", trajectory.string()}),
+              fx.work.path())
+              .status == 0);
+  const std::size_t frames = edbd::io::H5mdReader(trajectory).frames();
+  const auto analyse_args = [&](const std::string& grid) {
+    return cat(config, {"--set", "analyse.fft_grid=" + grid, "--input", trajectory.string()});
+  };
+  const auto expect_refusal = [&](const std::string& grid, uint64_t limit) {
+    INFO("analyse.fft_grid = " << grid << ", address-space limit " << limit << " bytes");
+    expect_failure(fx, analyse_program, analyse_args(grid), "res.h5", 1,
+                   trajectory.string() + " (108 particles, " + std::to_string(frames) + " frames, 4 time origins) needs about ",
+                   limit);
+    const Result r = run_limited(limit, analyse_program, cat(analyse_args(grid), {"--output", (fx.dir / "o.h5").string()}),
+                                 fx.work.path());
+    CHECK(r.err.find("as measured for edbd-analyse") != std::string::npos);
+    CHECK(r.err.find("for the S(k) grids of analyse.fft_grid = " + grid) != std::string::npos);
+    CHECK(r.err.find("(the address-space limit, ulimit -v") != std::string::npos);
+  };
+  // The S(k) grids of M = 512 alone take 4 GiB.
+  expect_refusal("512", uint64_t{1} << 30);
+  // The trajectory at the default grid, just below its need (72 MiB; the program starts in 60).
+  const double need = edbd::pipeline::analyse_memory_needed_bytes(108, frames, 4, 64);
+  expect_refusal("64", static_cast<uint64_t>(need) - (uint64_t{4} << 20));
+  // Above it the same analysis runs.
+  const Result ok = run_limited(static_cast<uint64_t>(2.0 * need), analyse_program,
+                                cat(analyse_args("64"), {"-q", "--output", (fx.dir / "res.h5").string()}), fx.work.path());
+  INFO(describe(ok));
+  CHECK(ok.status == 0);
+}
+
+TEST_CASE("the memory estimate of edbd-analyse is not below what it uses", "[tools][memory][analyse]") {
+  // 64 time origins: their frames, kept to the end, make the analysis larger than the production.
+  TempDir work("analyse-memory");
+  const fs::path in = work / "in.h5", trajectory = work / "t.h5md", out = work / "res.h5";
+  const auto config = sets({"system.n_particles=4000", "system.packing_fraction=0.3", "init.method=random",
+                            "produce.duration=1", "produce.min_lag=0.3", "produce.n_origins=64",
+                            "produce.observable_interval=0.5", "analyse.structure_frames=3"});
+  REQUIRE(run(init_program, cat(config, {"-q", "--output", in.string()}), work.path()).status == 0);
+  REQUIRE(run(produce_program, cat(config, {"-q", "--input", in.string(), "--output", trajectory.string()}),
+              work.path())
+              .status == 0);
+  const auto max_rss = [] {
+    struct rusage usage {};
+    REQUIRE(::getrusage(RUSAGE_CHILDREN, &usage) == 0);
+    return static_cast<double>(usage.ru_maxrss) * 1024.0;
+  };
+  const double before = max_rss();
+  REQUIRE(run(analyse_program, cat(config, {"-q", "--input", trajectory.string(), "--output", out.string()}),
+              work.path())
+              .status == 0);
+  const double used = max_rss();
+  INFO("max RSS of the analysis " << used / 1048576.0 << " MiB, of the runs before it " << before / 1048576.0 << " MiB");
+  REQUIRE(used > before);  // the analysis is the largest child, so `used` is its own
+  const double estimate = edbd::pipeline::analyse_memory_needed_bytes(4000, edbd::io::H5mdReader(trajectory).frames(), 64, 64);
+  INFO("estimate " << estimate / 1048576.0 << " MiB");
+  CHECK(estimate >= used);
+  CHECK(estimate < 4.0 * used);  // and not a wild overestimate
 }
 
 TEST_CASE("the memory estimate of edbd-produce is not below what it uses", "[tools][memory]") {
