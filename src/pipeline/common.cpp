@@ -68,11 +68,12 @@ constexpr double base_bytes = 64.0 * (1 << 20);
 //   16000   4        122     64        50                34.7
 //   64000   4        122     64        50                59.3
 //   64000   16       449     64        50                76.5
+//   1000    4        42      256       3                 534.4  (the grids: 514.0)
 // Per particle 395 bytes (N = 32000 to 64000 at 4 origins, 192 of them the 4 kept frames) and 537
 // with 50 structure frames (g(r), S(k) and the Q6 of each frame: 13 complex q6m per particle):
 // 400 without the kept frames; per particle and kept origin frame 41 to 56 (48: a position and an
 // axis); per origin and frame 27.9 and 28.7 (1000 and 2000 origins at N = 200, less the base and
-// the kept frames). Rounded up:
+// the kept frames). Rounded up (with the base, the model is 1.1 to 3.0 times each row above):
 constexpr double analyse_bytes_per_particle = 400, analyse_bytes_per_kept_frame_particle = 64,
                  analyse_bytes_per_origin_frame = 32;
 
