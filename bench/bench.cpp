@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -328,6 +329,37 @@ void compression_case(const char* name, std::size_t n, double phi_target, double
   std::fflush(stdout);
 }
 
+// Particle order (README "Locality"): N = 256000 at phi = 0.45 from the FCC start, its ids
+// shuffled (the order random insertion used to leave) or the shuffled state sorted along the
+// Z-curve again (sort_along_z_curve, what edbd-init does), run alternately (shuffled, sorted,
+// sorted, shuffled); ns per collision of each order (the mean of its two runs) and their ratio.
+void order_case() {
+  const std::size_t n = 256000;
+  double ns[2] = {0.0, 0.0};
+  for (const bool sorted : {false, true, true, false}) {
+    ::malloc_trim(0);
+    ParticleState s = ParticleState::uniform(n, 1.0, 1.0, 0.4);
+    const Box box = place_on_fcc_lattice(s, 0.45, 42);
+    assign_maxwell_boltzmann(s, 1.0, 43);
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(44));
+    renumber_particles(s, order);
+    if (sorted) sort_along_z_curve(s, box);
+    SimulationOptions options;
+    options.neighbour_skin = g_skin;
+    Simulation sim(std::move(s), box, options);
+    sim.run_collisions(5 * n);
+    sim.reset_counters();
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run_collisions(10 * n);
+    ns[sorted] += 0.5e9 * seconds_since(t0) / static_cast<double>(sim.counters().collisions);
+  }
+  std::printf("case=i_order_256000_phi0.45 N=%zu phi=0.450 ns_per_collision_shuffled=%.1f ns_per_collision=%.1f "
+              "ratio_sorted_over_shuffled=%.3f version=%s\n", n, ns[0], ns[1], ns[1] / ns[0], version);
+  std::fflush(stdout);
+}
+
 bool wanted(const std::vector<std::string>& cases, const std::string& name) {
   if (cases.empty()) return true;
   for (const auto& c : cases)
@@ -343,7 +375,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[k], "--help") || !std::strcmp(argv[k], "-h")) {
       std::printf("usage: edbd-bench [--skin fraction] [--brownian-time t] [--growth-rate r] [case-prefix ...]\ncases: a_1372_phi0.494 b_1e5_phi0.45 "
                   "c_scaling_1e3 c_scaling_1e4 c_scaling_1e5 c_scaling_1e6 d_thesis_brownian e_analysis g_bd_1372_phi0.45 "
-                  "h_compress_1372_phi0.494 h_compress_1e5_phi0.58\n");
+                  "h_compress_1372_phi0.494 h_compress_1e5_phi0.58 i_order_256000_phi0.45\n");
       return 0;
     }
     if (!std::strcmp(argv[k], "--brownian-time") && k + 1 < argc) {
@@ -371,5 +403,6 @@ int main(int argc, char** argv) {
   if (wanted(cases, "g_bd_1372_phi0.45")) brownian_dynamics_case();
   if (wanted(cases, "h_compress_1372_phi0.494")) compression_case("h_compress_1372_phi0.494", 1372, 0.494, g_growth_rate, true);
   if (wanted(cases, "h_compress_1e5_phi0.58")) compression_case("h_compress_1e5_phi0.58", 100000, 0.58, g_growth_rate, false);
+  if (wanted(cases, "i_order_256000_phi0.45")) order_case();
   return 0;
 }

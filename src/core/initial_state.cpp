@@ -83,9 +83,19 @@ void sort_along_z_curve(ParticleState& s, const Box& box) {
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  renumber_particles(s, order);
+}
+
+void renumber_particles(ParticleState& s, const std::vector<std::size_t>& order) {
+  std::vector<bool> seen(s.size(), false);
+  for (const std::size_t i : order) {
+    if (order.size() != s.size() || i >= s.size() || seen[i])
+      throw std::invalid_argument("renumbering particles: the order is not a permutation of the state's particles");
+    seen[i] = true;
+  }
   const auto renumber = [&](auto& values) {
     auto sorted = values;
-    for (std::size_t k = 0; k < n; ++k) sorted[k] = values[order[k]];
+    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = values[order[k]];
     values = std::move(sorted);
   };
   renumber(s.position), renumber(s.velocity), renumber(s.local_time), renumber(s.image), renumber(s.radius);

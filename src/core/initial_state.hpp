@@ -3,6 +3,7 @@
 // given state; only positions, velocities, spins and orientations are set.
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "core/box.hpp"
 #include "core/particles.hpp"
@@ -32,6 +33,9 @@ Box place_randomly(ParticleState& s, double phi, uint64_t seed, uint64_t max_att
 // neighbours get nearby ids and share cache lines and pages. Random insertion and compression leave
 // ids in random order in space, which costs large systems up to ~1.9x per collision (README).
 void sort_along_z_curve(ParticleState& s, const Box& box);
+
+// Particle k of the result is particle order[k] of s, with all its data (order: a permutation).
+void renumber_particles(ParticleState& s, const std::vector<std::size_t>& order);
 
 // Maxwell-Boltzmann velocities N(0, kT/m_i) with zero total momentum, rescaled so that the
 // translational kinetic energy is exactly (3/2)(N - 1) kT; spins N(0, kT/I_i), rescaled so that
