@@ -87,10 +87,11 @@ void sort_along_z_curve(ParticleState& s, const Box& box) {
 }
 
 void renumber_particles(ParticleState& s, const std::vector<std::size_t>& order) {
+  const auto refuse = [] { throw std::invalid_argument("renumbering particles: the order is not a permutation of the state's particles"); };
+  if (order.size() != s.size()) refuse();
   std::vector<bool> seen(s.size(), false);
   for (const std::size_t i : order) {
-    if (order.size() != s.size() || i >= s.size() || seen[i])
-      throw std::invalid_argument("renumbering particles: the order is not a permutation of the state's particles");
+    if (i >= s.size() || seen[i]) refuse();
     seen[i] = true;
   }
   const auto renumber = [&](auto& values) {
