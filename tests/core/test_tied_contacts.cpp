@@ -137,6 +137,19 @@ Vec3 centre_behind(const Vec3& position, const Vec3& velocity, double skin) {
   return c;
 }
 
+// In a redraw's state e: p touches a and b, both approaching (tied at contact time 0), and p's
+// event, from the bulk pass and from its own prediction, is the collision with `expected`.
+void check_touching_tie(const EngineState& e, uint32_t p, uint32_t a, uint32_t b, uint32_t expected,
+                        const SimulationOptions& options) {
+  REQUIRE(contact_time(e, p, a) == 0.0);
+  REQUIRE(contact_time(e, p, b) == 0.0);
+  REQUIRE(approaching(e, p, a));
+  REQUIRE(approaching(e, p, b));
+  CHECK(e.event_partner[p] == expected);
+  CHECK(e.event_time[p] == e.time);
+  CHECK(own_prediction(e, p, options, e.time + 0.5) == expected);
+}
+
 }  // namespace
 
 TEST_CASE("tied contacts: a Newtonian start gives the partner first in its list", "[tied contacts]") {
@@ -203,13 +216,7 @@ TEST_CASE("tied contacts: a Brownian redraw gives the partner first in its list,
   REQUIRE(e.particles.position == positions);  // exactly, so still touching
   REQUIRE(e.counters.list_rebuilds == 2);
   REQUIRE(list_of(e, 0) == std::vector<uint32_t>{1, 2, 3});
-  REQUIRE(contact_time(e, 0, 1) == 0.0);  // approaching, tied
-  REQUIRE(contact_time(e, 0, 2) == 0.0);
-  REQUIRE(approaching(e, 0, 1));
-  REQUIRE(approaching(e, 0, 2));
-  CHECK(e.event_partner[0] == 1);
-  CHECK(e.event_time[0] == 2.0);
-  CHECK(own_prediction(e, 0, options, 2.5) == 1);
+  check_touching_tie(e, 0, 1, 2, 1, options);
 }
 
 TEST_CASE("tied contacts: a Brownian redraw leaves a list exit tied with a collision", "[tied contacts]") {
@@ -263,13 +270,7 @@ TEST_CASE("tied contacts: after a list rebuild, a Brownian redraw gives the part
     found = true;
     INFO("seed " << seed);
     REQUIRE(e.particles.position == positions);
-    REQUIRE(contact_time(e, 1, 0) == 0.0);  // approaching, tied
-    REQUIRE(contact_time(e, 1, 2) == 0.0);
-    REQUIRE(approaching(e, 1, 0));
-    REQUIRE(approaching(e, 1, 2));
-    CHECK(e.event_partner[1] == 2);
-    CHECK(e.event_time[1] == 2.0);
-    CHECK(own_prediction(e, 1, options, 2.5) == 2);
+    check_touching_tie(e, 1, 0, 2, 2, options);
   }
   CHECK(found);
 }
