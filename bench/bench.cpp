@@ -341,8 +341,8 @@ void order_case() {
     ParticleState s = ParticleState::uniform(n, 1.0, 1.0, 0.4);
     const Box box = place_on_fcc_lattice(s, 0.45, 42);
     assign_maxwell_boltzmann(s, 1.0, 43);
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::vector<uint32_t> order(n);
+    for (uint32_t i = 0; i < n; ++i) order[i] = i;
     std::shuffle(order.begin(), order.end(), std::mt19937_64(44));
     renumber_particles(s, order);
     if (sorted) sort_along_z_curve(s, box);

@@ -17,6 +17,15 @@
 
 namespace edbd {
 
+// Z-curve (Morton) order of a cell: the interleaved bits of three 21-bit coordinates (neighbouring
+// cells get nearby codes, so particles numbered in this order share cache lines and pages).
+inline uint64_t morton_code(const std::array<uint32_t, 3>& c) {
+  uint64_t code = 0;
+  for (int bit = 0; bit < 21; ++bit)
+    for (int k = 0; k < 3; ++k) code |= static_cast<uint64_t>((c[k] >> bit) & 1u) << (3 * bit + k);
+  return code;
+}
+
 class CellList {
  public:
   static constexpr int32_t empty = -1;
@@ -47,6 +56,20 @@ class CellList {
   }
   uint32_t index(int x, int y, int z) const {
     return static_cast<uint32_t>((z * per_side_ + y) * per_side_ + x);
+  }
+  // The ids 0 .. n-1 in the Z-curve order of their cells, cell_of(i) (a stable sort: the ids of
+  // one cell keep their order).
+  template <class CellOf>
+  std::vector<uint32_t> z_curve_order(uint32_t n, CellOf cell_of) const {
+    std::vector<uint64_t> key(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      const auto c = coords(cell_of(i));
+      key[i] = morton_code({static_cast<uint32_t>(c[0]), static_cast<uint32_t>(c[1]), static_cast<uint32_t>(c[2])});
+    }
+    std::vector<uint32_t> order(n);
+    for (uint32_t i = 0; i < n; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
+    return order;
   }
   // Cell containing a folded position.
   uint32_t cell_at(const Vec3& r) const {

@@ -184,14 +184,7 @@ class GrowingSpheres {
   // every event is re-predicted after it, so the collision counters start again.
   void sort_spatially() {
     const uint32_t n = static_cast<uint32_t>(size());
-    std::vector<uint64_t> key(n);
-    for (uint32_t i = 0; i < n; ++i) {
-      const auto c = cells_.coords(cells_.cell_at(kin_[i].position));
-      key[i] = morton_code({static_cast<uint32_t>(c[0]), static_cast<uint32_t>(c[1]), static_cast<uint32_t>(c[2])});
-    }
-    std::vector<uint32_t> order(n);
-    for (uint32_t i = 0; i < n; ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
+    const std::vector<uint32_t> order = cells_.z_curve_order(n, [&](uint32_t i) { return cells_.cell_at(kin_[i].position); });
     std::vector<Kinematics> kin(n);
     std::vector<double> mass(n);
     std::vector<uint32_t> id(n);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cell_list.hpp"
 #include "core/random.hpp"
 
 namespace edbd {
@@ -22,13 +23,6 @@ Vec3 uniform_in_ball(RandomStream& rng, double rho) {
 }
 
 }  // namespace
-
-uint64_t morton_code(const std::array<uint32_t, 3>& c) {
-  uint64_t code = 0;
-  for (int bit = 0; bit < 21; ++bit)
-    for (int k = 0; k < 3; ++k) code |= static_cast<uint64_t>((c[k] >> bit) & 1u) << (3 * bit + k);
-  return code;
-}
 
 double sphere_volume(const ParticleState& s) {
   double v = 0.0;
@@ -71,26 +65,16 @@ Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed, double dis
 }
 
 void sort_along_z_curve(ParticleState& s, const Box& box) {
-  const std::size_t n = s.size();
-  const double per_side = std::clamp(std::floor(box.edge / (2.0 * s.max_radius())), 1.0, double{1u << 21});
-  const double cell = box.edge / per_side;
-  const auto coordinate = [&](double x) { return static_cast<uint32_t>(std::min(per_side - 1.0, std::floor(x / cell))); };
-  std::vector<uint64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 r = box.wrap(s.position[i]);
-    key[i] = morton_code({coordinate(r[0]), coordinate(r[1]), coordinate(r[2])});
-  }
-  std::vector<std::size_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
-  renumber_particles(s, order);
+  const auto n = static_cast<uint32_t>(s.size());
+  const CellList cells(box, std::min(2.0 * s.max_radius(), box.edge / 4.0), n);
+  renumber_particles(s, cells.z_curve_order(n, [&](uint32_t i) { return cells.cell_at(box.wrap(s.position[i])); }));
 }
 
-void renumber_particles(ParticleState& s, const std::vector<std::size_t>& order) {
+void renumber_particles(ParticleState& s, const std::vector<uint32_t>& order) {
   const auto refuse = [] { throw std::invalid_argument("renumbering particles: the order is not a permutation of the state's particles"); };
   if (order.size() != s.size()) refuse();
   std::vector<bool> seen(s.size(), false);
-  for (const std::size_t i : order) {
+  for (const uint32_t i : order) {
     if (i >= s.size() || seen[i]) refuse();
     seen[i] = true;
   }

@@ -13,10 +13,6 @@ namespace edbd {
 // Total sphere volume sum (4/3) pi a_i^3.
 double sphere_volume(const ParticleState& s);
 
-// Z-curve (Morton) order of a cell: the interleaved bits of three 21-bit coordinates (neighbouring
-// cells get nearby codes, so particles numbered in this order share cache lines and pages).
-uint64_t morton_code(const std::array<uint32_t, 3>& c);
-
 // FCC lattice of N = 4 n^3 sites in the cubic box of packing fraction phi, each particle
 // displaced uniformly inside a ball of radius f (r_max - a_max), r_max = half the
 // nearest-neighbour distance and f = displacement_fraction in [0, 1], which can never overlap.
@@ -29,13 +25,13 @@ Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed,
 Box place_randomly(ParticleState& s, double phi, uint64_t seed, uint64_t max_attempts = 1000000);
 
 // Renumbers the particles along a Z-curve of cells about one largest contact distance wide
-// (a stable sort: particles of one cell keep their order), each with all its data, so that
+// (CellList::z_curve_order: particles of one cell keep their order), each with all its data, so that
 // neighbours get nearby ids and share cache lines and pages. Random insertion and compression leave
 // ids in random order in space, which costs large systems up to ~1.9x per collision (README).
 void sort_along_z_curve(ParticleState& s, const Box& box);
 
 // Particle k of the result is particle order[k] of s, with all its data (order: a permutation).
-void renumber_particles(ParticleState& s, const std::vector<std::size_t>& order);
+void renumber_particles(ParticleState& s, const std::vector<uint32_t>& order);
 
 // Maxwell-Boltzmann velocities N(0, kT/m_i) with zero total momentum, rescaled so that the
 // translational kinetic energy is exactly (3/2)(N - 1) kT; spins N(0, kT/I_i), rescaled so that

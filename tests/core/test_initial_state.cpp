@@ -90,7 +90,7 @@ TEST_CASE("init: renumbering refuses an order that is not a permutation, leaving
   ParticleState s = ParticleState::uniform(4, 0.5, 1.0, 0.4);
   for (std::size_t i = 0; i < 4; ++i) s.position[i] = Vec3(double(i), 0.0, 0.0);
   const ParticleState before = s;
-  for (const std::vector<std::size_t>& bad : {std::vector<std::size_t>{0, 1, 1, 3}, {0, 1, 2}, {0, 1, 2, 4}, {0, 1, 2, 3, 0}, {}})
+  for (const std::vector<uint32_t>& bad : {std::vector<uint32_t>{0, 1, 1, 3}, {0, 1, 2}, {0, 1, 2, 4}, {0, 1, 2, 3, 0}, {}})
     CHECK_THROWS_WITH(renumber_particles(s, bad), Catch::Contains("not a permutation"));
   CHECK(s.position == before.position);
   renumber_particles(s, {3, 2, 1, 0});
