@@ -24,10 +24,10 @@ Box place_on_fcc_lattice(ParticleState& s, double phi, uint64_t seed,
 // be placed within max_attempts tries (insertion jams near phi ~ 0.38; use it below ~0.3).
 Box place_randomly(ParticleState& s, double phi, uint64_t seed, uint64_t max_attempts = 1000000);
 
-// Renumbers the particles along a Z-curve of cells about one largest contact distance wide
-// (CellList::z_curve_order: particles of one cell keep their order), each with all its data, so that
-// neighbours get nearby ids and share cache lines and pages. Random insertion and compression leave
-// ids in random order in space, which costs large systems up to ~1.9x per collision (README).
+// Renumbers the particles along a Z-curve of the cells of a cell list of one largest contact
+// distance (CellList::z_curve_order: particles of one cell keep their order), each with all its
+// data, so that neighbours get nearby ids and share cache lines and pages. Random insertion and
+// compression leave ids in random order in space, which costs large systems per collision (README).
 void sort_along_z_curve(ParticleState& s, const Box& box);
 
 // Particle k of the result is particle order[k] of s, with all its data (order: a permutation).
